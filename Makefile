@@ -1,0 +1,104 @@
+# granwave build entry points (GNU make).  Needs only Python 3.11 and make: every other package
+# is installed from PyPI into $(VENV) with the exact versions in constraints.txt.
+#
+#   make book     install, execute every chapter notebook, build book/_build/html, check offline
+#   make test     install, run the full test suite, verify the committed thesis-profile data
+#
+# Variables (override on the command line, e.g. `make test VENV=/tmp/v PYTEST_WORKERS=4`):
+#   VENV            virtual environment directory                       (.venv)
+#   PROFILE         parameter profile the book is built with            (thesis)
+#   PYTEST_WORKERS  pytest-xdist worker processes                       (2)
+#   WORKERS         worker processes for `make data`                    (2)
+#   PYTHON_BOOT     interpreter used to create the venv    (python3.11, else python3)
+
+SHELL := /bin/bash
+.SHELLFLAGS := -eu -o pipefail -c
+.DEFAULT_GOAL := help
+
+VENV ?= .venv
+PY := $(VENV)/bin/python
+STAMP := $(VENV)/.installed
+PYTHON_BOOT ?= $(shell command -v python3.11 2>/dev/null || command -v python3 2>/dev/null)
+PIP_VERSION := $(shell sed -n 's/^pip==//p' constraints.txt)
+EXTRAS ?= book,test,dask,dev
+PROFILE ?= thesis
+PYTEST_WORKERS ?= 2
+PYTEST_ARGS ?=
+WORKERS ?= 2
+
+PIP_FLAGS := --disable-pip-version-check --no-input
+
+# Reproducibility: fixed hash seed, non-interactive matplotlib, venv tools first on PATH.
+export PYTHONHASHSEED := 0
+export MPLBACKEND := Agg
+export PATH := $(abspath $(VENV))/bin:$(PATH)
+
+# CI=true (or 1/yes): quiet installers and no progress bars in the logs.
+ifneq ($(filter true True TRUE 1 yes,$(CI)),)
+PIP_FLAGS += --progress-bar off
+export TQDM_DISABLE := 1
+endif
+
+.PHONY: help install test notebooks book book-quick book-check data bench lint clean distclean
+
+help:
+	@echo "make book       build the book into book/_build/html (open book/_build/html/index.html)"
+	@echo "make test       run the full test suite, then verify the committed thesis data"
+	@echo "make notebooks  execute only the chapter notebooks (quick profile)"
+	@echo "make book-quick build the book with GRANWAVE_PROFILE=quick"
+	@echo "make book-check check book/_build/html loads nothing from the network"
+	@echo "make data       recompute every thesis-profile dataset (slow)"
+	@echo "make bench      run benchmarks/bench_*.py"
+	@echo "make lint       ruff check"
+	@echo "make install    only create $(VENV) and install the pinned packages"
+	@echo "make clean      remove build artifacts (keeps $(VENV)); distclean also removes $(VENV)"
+
+install: $(STAMP)
+
+$(STAMP): pyproject.toml constraints.txt
+	@if [ ! -x "$(PY)" ]; then \
+	  if [ -z "$(PYTHON_BOOT)" ]; then echo "error: python3.11 not found" >&2; exit 1; fi; \
+	  echo "creating $(VENV) with $(PYTHON_BOOT)"; \
+	  "$(PYTHON_BOOT)" -m venv "$(VENV)"; \
+	fi
+	@"$(PY)" -c 'import sys; v = sys.version_info[:2]; \
+	  sys.exit(0 if v == (3, 11) else "error: $(VENV) has Python %d.%d, need 3.11 (set PYTHON_BOOT)" % v)'
+	"$(PY)" -m pip install $(PIP_FLAGS) "pip==$(PIP_VERSION)"
+	"$(PY)" -m pip install $(PIP_FLAGS) -c constraints.txt -e ".[$(EXTRAS)]"
+	touch "$@"
+
+test: $(STAMP)
+	"$(PY)" -m pytest -n $(PYTEST_WORKERS) --dist load $(PYTEST_ARGS)
+	"$(PY)" -m granwave_core.cli verify
+
+notebooks: $(STAMP)
+	"$(PY)" -m pytest -m notebooks -n $(PYTEST_WORKERS) --dist load $(PYTEST_ARGS)
+
+book: $(STAMP)
+	@if [ ! -f book/ch2.md ]; then echo "error: book/ch2.md is missing" >&2; exit 1; fi
+	GRANWAVE_PROFILE=$(PROFILE) "$(VENV)/bin/jupyter-book" build book --all -W --keep-going
+	"$(PY)" tests/test_book_build.py book/_build/html
+
+book-quick:
+	$(MAKE) book PROFILE=quick
+
+book-check: $(STAMP)
+	"$(PY)" tests/test_book_build.py book/_build/html
+
+data: $(STAMP)
+	"$(PY)" -m granwave_core.cli compute all --profile thesis --workers $(WORKERS) --recompute
+
+bench: $(STAMP)
+	@shopt -s nullglob; files=(benchmarks/bench_*.py); \
+	if [ $${#files[@]} -eq 0 ]; then echo "no benchmarks/bench_*.py yet"; exit 0; fi; \
+	for f in "$${files[@]}"; do echo "== $$f"; "$(PY)" "$$f"; done
+
+lint: $(STAMP)
+	"$(VENV)/bin/ruff" check .
+
+clean:
+	rm -rf book/_build .pytest_cache .ruff_cache .hypothesis tests/figure_diffs
+	find . -path ./$(VENV) -prune -o -name __pycache__ -type d -prune -exec rm -rf {} +
+
+distclean: clean
+	rm -rf "$(VENV)" *.egg-info

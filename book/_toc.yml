@@ -1,0 +1,21 @@
+# Table of contents (sphinx-external-toc, jb-book format).  Chapter numbers 1-6 match the thesis.
+format: jb-book
+root: intro
+parts:
+  - caption: Thesis chapters
+    numbered: true
+    chapters:
+      - file: ch1
+      - file: ch2
+      - file: ch3
+      - file: ch4
+      - file: ch5
+      - file: ch6
+  - caption: Appendices
+    chapters:
+      - file: appendices
+  - caption: Reference
+    chapters:
+      - file: errata
+      - file: scorecard
+      - file: references

@@ -1,0 +1,82 @@
+"""The 1D granular chain (thesis Chapters 2, 3, 5; Appendices A-C).
+
+Public names from ``masses``, ``modes``, ``spectral``, ``picking`` and ``contacts`` are
+re-exported here; ``hertz_impulse`` (nonlinear Hertz chain, ``integrate``) is imported lazily.
+"""
+
+from granwave_core.chain.contacts import (
+    STIFFNESS_FORMS,
+    STIFFNESS_NAMES,
+    WALL_MASS,
+    hertz_force,
+    hertz_overlap,
+    hertz_stiffness,
+    linearized_stiffness,
+    spring_constants,
+)
+from granwave_core.chain.masses import (
+    DISTRIBUTIONS,
+    SampleMoments,
+    distribution_moments,
+    sample_masses,
+    sample_moments,
+    truncated_normal_moments,
+)
+from granwave_core.chain.modes import (
+    cos_sin_table,
+    eigenmodes,
+    impulse_response,
+    modal_coefficients,
+    ordered_chain_modes,
+    standing_wave,
+    synthesize,
+)
+from granwave_core.chain.picking import (
+    FRACTIONS,
+    MARKERS,
+    METHODS,
+    common_distance_velocity,
+    pick_markers,
+    picking_velocity,
+)
+from granwave_core.chain.spectral import (
+    FREQ_BIN,
+    binned_statistic,
+    dominant_frequency,
+    eigenmode_energy_impulse,
+    fft2d,
+    frequency_bins,
+    group_velocity_curve,
+    participation_ratio,
+    participation_ratio_thesis_p0,
+    temporal_fft,
+)
+
+_LAZY = {"hertz_impulse": "granwave_core.chain.integrate"}
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        import importlib
+
+        value = getattr(importlib.import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'granwave_core.chain' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_LAZY))
+
+
+__all__ = [
+    "DISTRIBUTIONS", "FRACTIONS", "FREQ_BIN", "MARKERS", "METHODS", "STIFFNESS_FORMS",
+    "STIFFNESS_NAMES", "SampleMoments", "WALL_MASS", "binned_statistic",
+    "common_distance_velocity", "cos_sin_table", "distribution_moments", "dominant_frequency",
+    "eigenmode_energy_impulse", "eigenmodes", "fft2d", "frequency_bins", "group_velocity_curve",
+    "hertz_force", "hertz_impulse", "hertz_overlap", "hertz_stiffness", "impulse_response",
+    "linearized_stiffness", "modal_coefficients", "ordered_chain_modes", "participation_ratio",
+    "participation_ratio_thesis_p0", "pick_markers", "picking_velocity", "sample_masses",
+    "sample_moments", "spring_constants", "standing_wave", "synthesize", "temporal_fft",
+    "truncated_normal_moments",
+]

@@ -1,0 +1,362 @@
+"""Exact eigenmode solution of the linear(ized) chain (Eqs 2.17-2.33, 3.11-3.25).
+
+The chain ``M u'' = K u`` (Eq 2.17 / 3.11) has N moving particles between fixed walls
+(u_0 = u_{N+1} = 0) and N + 1 springs k (``contacts.spring_constants``). With ``A = -M^-1 K``
+the eigenproblem ``A s = omega^2 s`` (Eq 2.20) is solved through the symmetric tridiagonal
+matrix ``D = M^-1/2 (-K) M^-1/2`` (same eigenvalues; ``S = M^-1/2 Y``), which gives
+M-orthonormal eigenvectors ``S^T M S = I`` (Eq 2.21) and hence ``S^-1 = S^T M``.
+
+The solution (Eqs 2.24-2.27 with f = 0) is, per mode j,
+``z_j(t) = z0_j cos(omega_j t) + w0_j sin(omega_j t) / omega_j``, ``u = S z``, with
+``z0 = S^T M u0`` (Eq 2.25) and ``w0 = S^T M v0`` (so ``a = H^-1 w0``, Eq 2.26).
+
+Erratum (Eqs 2.31, 3.22, 5.14): the printed impulse response
+``u_p = v0 sum_j S_pj S_1j sin(omega_j t) / omega_j`` uses ``S^-1 = S^T``; with M-orthonormal
+vectors the exact coefficient is ``(S^-1 v0)_j = b_n S_nj v0`` for an impulse on particle n.
+The two agree only when the source mass is 1. ``impulse_response(coefficients="thesis")``
+reproduces the printed form.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+from scipy import linalg
+
+from granwave_core import _validate as V
+from granwave_core._numba import njit
+from granwave_core.chain.contacts import spring_constants
+
+_SIGN_TOL = 1e-8
+_BLOCK = 64  # block length of the angle-addition cos/sin tables
+_CHUNK = 1024  # time samples per BLAS product in synthesize
+
+
+def _fix_signs(S: np.ndarray) -> np.ndarray:
+    """Make the first component with |s_ij| >= (1 - 1e-8) max_i |s_ij| positive, per column.
+
+    Deterministic also for the ordered chain, whose eigenvectors have several components of
+    equal magnitude (the closed form sin(i j pi / (N + 1)) satisfies the same rule).
+    """
+    a = np.abs(S)
+    first = np.argmax(a >= (1.0 - _SIGN_TOL) * a.max(axis=0), axis=0)
+    sign = np.sign(S[first, np.arange(S.shape[1])])
+    sign[sign == 0] = 1.0
+    return S * sign
+
+
+def eigenmodes(masses, stiffness="unit"):
+    """Eigenfrequencies and M-orthonormal eigenvectors of the chain (Eqs 2.20-2.21, 3.13-3.14).
+
+    Parameters
+    ----------
+    masses : (N,) array
+        Positive scaled masses b (the diagonal of M).
+    stiffness : "unit", "hertz", "hertz-3.6" or (N + 1,) array
+        Springs, see ``contacts.spring_constants``: "unit" is Chapter 2 (Eq 2.16), "hertz" the
+        linearized Hertz chain of Chapter 3 (Eq 3.10).
+
+    Returns
+    -------
+    omega : (N,) ascending eigenfrequencies omega_j > 0.
+    S : (N, N) eigenvectors as columns, ``S.T @ diag(masses) @ S = I``; the sign of each column
+        is fixed so that its first largest-magnitude component is positive.
+    """
+    b = V.positive_array("masses", masses)
+    k = spring_constants(b, stiffness)
+    rs = 1.0 / np.sqrt(b)
+    diag = (k[:-1] + k[1:]) * rs * rs
+    off = -k[1:-1] * rs[:-1] * rs[1:]
+    if b.size == 1:
+        lam, Y = diag.copy(), np.ones((1, 1))
+    else:
+        lam, Y = linalg.eigh_tridiagonal(diag, off)
+    if lam[0] <= 0.0:
+        raise ValueError(f"eigenvalues omega^2 must be > 0 (fixed walls), got {lam[0]!r}")
+    S = _fix_signs(Y * rs[:, None])
+    return np.sqrt(lam), S
+
+
+def modal_coefficients(masses, S, u0=None, v0=None):
+    """Initial modal amplitudes ``z0 = S^T M u0`` and ``w0 = S^T M v0`` (Eqs 2.25-2.26).
+
+    ``S^T M = S^-1`` for M-orthonormal S. The thesis's ``a`` (Eq 2.26) is ``w0 / omega`` and
+    ``b`` (Eq 2.25) is ``z0``. ``None`` means zero.
+
+    Returns
+    -------
+    z0, w0 : (N,) arrays.
+    """
+    b = V.positive_array("masses", masses)
+    S = V.finite_array("S", S, ndim=2)
+    if S.shape != (b.size, b.size):
+        raise ValueError(f"S must have shape (N, N) = {(b.size, b.size)}, got {S.shape}")
+    out = []
+    for name, x in (("u0", u0), ("v0", v0)):
+        if x is None:
+            out.append(np.zeros(b.size))
+            continue
+        x = V.finite_array(name, x, ndim=1)
+        if x.size != b.size:
+            raise ValueError(f"{name} must have N = {b.size} entries, got {x.size}")
+        out.append(S.T @ (b * x))
+    return out[0], out[1]
+
+
+@njit
+def _cos_sin_fill(omega, t0, dt, block, C, Sn):
+    """Fill ``C[j, m] = cos(omega_j (t0 + m dt))`` and ``Sn[j, m] = sin(...)`` by exact angle
+    addition: t = t_b + r dt with block starts t_b = t0 + b*block*dt. Each entry costs two
+    products and one sum of exactly evaluated cos/sin, so rounding errors do not accumulate.
+    ``C`` or ``Sn`` may have zero rows (not wanted)."""
+    n_t = max(C.shape[1], Sn.shape[1])
+    want_c = C.shape[0] > 0
+    want_s = Sn.shape[0] > 0
+    cr = np.empty(block)
+    sr = np.empty(block)
+    for j in range(omega.size):
+        w = omega[j]
+        for r in range(block):
+            cr[r] = np.cos(w * (r * dt))
+            sr[r] = np.sin(w * (r * dt))
+        for start in range(0, n_t, block):
+            a = w * (t0 + start * dt)
+            ca = np.cos(a)
+            sa = np.sin(a)
+            cnt = min(block, n_t - start)
+            if want_c:
+                for r in range(cnt):
+                    C[j, start + r] = ca * cr[r] - sa * sr[r]
+            if want_s:
+                for r in range(cnt):
+                    Sn[j, start + r] = sa * cr[r] + ca * sr[r]
+
+
+def _uniform_step(t: np.ndarray):
+    """Step of a uniform grid (within a few ulp, as from ``numpy.linspace``), else None."""
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    ideal = t[0] + dt * np.arange(t.size)
+    tol = 16 * np.finfo(float).eps * max(abs(t[0]), abs(t[-1]))
+    return dt if np.max(np.abs(t - ideal)) <= tol else None
+
+
+def _fill_tables(omega, t, start, dt, C, Sn):
+    """cos/sin tables for the samples t[start : start + width] into C, Sn (N, width)."""
+    if dt is not None:
+        _cos_sin_fill(omega, t[0] + start * dt, dt, _BLOCK, C, Sn)
+        return
+    x = np.outer(omega, t[start:start + max(C.shape[1], Sn.shape[1])])
+    if C.shape[0]:
+        np.cos(x, out=C)
+    if Sn.shape[0]:
+        np.sin(x, out=Sn)
+
+
+def cos_sin_table(omega, t):
+    """Matrices ``cos(omega_j t_m)`` and ``sin(omega_j t_m)``, shape (N, T).
+
+    On a uniform grid (e.g. ``numpy.linspace``) a numba kernel evaluates them by exact angle
+    addition in blocks of 64 samples (several times faster than ``numpy.cos`` of the outer
+    product and equal to it within a few ulp of the argument); otherwise ``numpy.cos/sin``.
+    """
+    omega = V.finite_array("omega", omega, ndim=1)
+    t = V.increasing_grid("t", t)
+    C = np.empty((omega.size, t.size))
+    Sn = np.empty((omega.size, t.size))
+    _fill_tables(omega, t, 0, _uniform_step(t), C, Sn)
+    return C, Sn
+
+
+def _synthesize(omega, S_rows, z0, w0, t, velocity, dtype=np.float64, chunk=_CHUNK):
+    """u, v (P, T) at the selected rows of S (0-based rows already taken).
+
+    Time is processed in chunks: the (N, chunk) cos/sin tables are filled by the numba kernel
+    and multiplied by the (P, N) coefficient matrices with BLAS, so memory stays small and
+    only the tables that are needed are computed (an impulse needs sin for u, cos for v).
+    """
+    n, p = omega.size, S_rows.shape[0]
+    has_z, has_w = bool(np.any(z0)), bool(np.any(w0))
+    # u = A_c @ cos + A_s @ sin ; v = B_c @ cos + B_s @ sin
+    rows_c, rows_s = [], []
+    if has_z:
+        rows_c.append(("u", S_rows * z0))
+    if has_w:
+        rows_s.append(("u", S_rows * (w0 / omega)))
+    if velocity and has_w:
+        rows_c.append(("v", S_rows * w0))
+    if velocity and has_z:
+        rows_s.append(("v", -S_rows * (z0 * omega)))
+    u = np.zeros((p, t.size))
+    v = np.zeros((p, t.size)) if velocity else None
+    out = {"u": u, "v": v}
+    dt = _uniform_step(t)
+    width = min(chunk, t.size)
+    C = np.empty((n if rows_c else 0, width))
+    Sn = np.empty((n if rows_s else 0, width))
+    Ac = [a.astype(dtype) for _, a in rows_c]
+    As = [a.astype(dtype) for _, a in rows_s]
+    for start in range(0, t.size, width):
+        stop = min(start + width, t.size)
+        c, s_ = C[:, :stop - start], Sn[:, :stop - start]
+        _fill_tables(omega, t, start, dt, c, s_)
+        if dtype != np.float64:
+            c, s_ = c.astype(dtype), s_.astype(dtype)
+        for (name, _), a in zip(rows_c, Ac):
+            out[name][:, start:stop] += a @ c
+        for (name, _), a in zip(rows_s, As):
+            out[name][:, start:stop] += a @ s_
+    return u, v
+
+
+def synthesize(omega, S, z0, w0, t, particles=None, *, velocity=True, dtype=np.float64):
+    """Displacements (and velocities) from modal amplitudes (Eqs 2.24, 2.27 with f = 0).
+
+    ``z_j(t) = z0_j cos(omega_j t) + w0_j sin(omega_j t) / omega_j``, ``u_p = sum_j S_pj z_j``,
+    ``v_p = sum_j S_pj dz_j/dt``, evaluated only at the requested particles as BLAS products
+    of (P, N) coefficient matrices with (N, T) cos/sin tables (built chunk by chunk).
+
+    Parameters
+    ----------
+    omega : (N,) positive eigenfrequencies.
+    S : (N, N) eigenvectors (columns).
+    z0, w0 : (N,) modal displacement and velocity amplitudes (``modal_coefficients``).
+    t : (T,) strictly increasing times.
+    particles : 1-based particle numbers (default all 1..N).
+    velocity : also return v (else v is None).
+    dtype : dtype of the tables in the products (float64 default; float32 is faster but only
+        ~1e-7 relative accurate, too coarse for sample-exact arrival picking).
+
+    Returns
+    -------
+    u, v : (P, T) float64 arrays (v None if ``velocity=False``).
+    """
+    omega = V.positive_array("omega", omega)
+    n = omega.size
+    S = V.finite_array("S", S, ndim=2)
+    if S.shape != (n, n):
+        raise ValueError(f"S must have shape (N, N) = {(n, n)}, got {S.shape}")
+    z0 = V.finite_array("z0", z0, ndim=1)
+    w0 = V.finite_array("w0", w0, ndim=1)
+    if z0.size != n or w0.size != n:
+        raise ValueError(f"z0 and w0 must have N = {n} entries, got {z0.size} and {w0.size}")
+    t = V.increasing_grid("t", t)
+    idx = np.arange(n) if particles is None else V.particles("particles", particles, n)
+    return _synthesize(omega, S[idx], z0, w0, t, velocity, np.dtype(dtype))
+
+
+def _particle_numbers(particles, n):
+    return np.arange(1, n + 1) if particles is None else V.particles("particles", particles, n) + 1
+
+
+def impulse_response(masses, v0, t, *, source=1, particles=None, stiffness="unit",
+                     coefficients="exact"):
+    """Response of the chain to an impulse v0 on particle ``source`` (Eqs 2.28-2.31, 3.19-3.22).
+
+    Initial conditions u(0) = 0, v_n(0) = v0, v_i(0) = 0 for i != n (Eq 2.28).
+    ``u_p(t) = sum_j S_pj c_j sin(omega_j t) / omega_j``, ``v_p(t) = sum_j S_pj c_j cos(omega_j t)``
+    with ``c_j = (S^-1 v0)_j = b_n S_nj v0`` ("exact", default). ``coefficients="thesis"`` uses
+    ``c_j = S_nj v0`` as printed in Eq 2.31 (erratum: it drops the source mass b_n; identical
+    when b_n = 1; otherwise the source starts with velocity v0 / b_n instead of v0 and the total
+    energy is v0^2 / (2 b_n) instead of b_n v0^2 / 2).
+
+    Parameters
+    ----------
+    masses : (N,) positive masses.
+    v0 : float, initial velocity of the source (thesis 0.05).
+    t : (T,) strictly increasing output times (thesis ``linspace(0, 256, 8192)``).
+    source : 1-based source particle (1 in Chapter 2).
+    particles : 1-based particle numbers to return (default all).
+    stiffness : see ``eigenmodes``.
+    coefficients : "exact" or "thesis".
+
+    Returns
+    -------
+    xarray.Dataset with ``u`` and ``v`` on dims (particle, time).
+    """
+    b = V.positive_array("masses", masses)
+    v0 = V.finite_scalar("v0", v0)
+    t = V.increasing_grid("t", t)
+    n = b.size
+    src = int(V.particles("source", source, n)[0])
+    V.choice("coefficients", coefficients, ("exact", "thesis"))
+    pnum = _particle_numbers(particles, n)
+    omega, S = eigenmodes(b, stiffness)
+    w0 = S[src] * v0 * (b[src] if coefficients == "exact" else 1.0)
+    u, v = _synthesize(omega, S[pnum - 1], np.zeros(n), w0, t, True)
+    return _dataset(u, v, pnum, t, dict(
+        initial_condition="impulse", v0=v0, source=src + 1, n=n,
+        stiffness=stiffness if isinstance(stiffness, str) else "array",
+        coefficients=coefficients, equation="Eq 2.31 (exact coefficient b_n S_nj v0)"
+        if coefficients == "exact" else "Eq 2.31 as printed (S_nj v0)"))
+
+
+def standing_wave(masses, mode, u0, t, *, particles=None, stiffness="unit"):
+    """Response to a standing-wave initial displacement (Eqs 3.23-3.25).
+
+    ``u_i(0) = u0 sin(mode 2 pi i / (N + 1))``, i = 1..N, v(0) = 0; then
+    ``u(t) = S C2 S^-1 u(0)`` (Eq 3.25) with ``S^-1 = S^T M``. Eq 3.25 as printed projects with
+    ``S^T`` alone (the same dropped mass matrix as Eq 2.31); the exact projection is used here.
+
+    Parameters
+    ----------
+    masses : (N,) positive masses.
+    mode : int >= 1, the thesis's mode number (script N in Eq 3.25).
+    u0 : float, amplitude (thesis 0.01).
+    t : (T,) strictly increasing times.
+    particles, stiffness : as in ``impulse_response``.
+
+    Returns
+    -------
+    xarray.Dataset with ``u`` and ``v`` on dims (particle, time).
+    """
+    b = V.positive_array("masses", masses)
+    mode = V.positive_int("mode", mode)
+    u0 = V.finite_scalar("u0", u0)
+    t = V.increasing_grid("t", t)
+    n = b.size
+    pnum = _particle_numbers(particles, n)
+    omega, S = eigenmodes(b, stiffness)
+    i = np.arange(1, n + 1)
+    z0, w0 = modal_coefficients(b, S, u0=u0 * np.sin(mode * 2.0 * np.pi * i / (n + 1)))
+    u, v = _synthesize(omega, S[pnum - 1], z0, w0, t, True)
+    return _dataset(u, v, pnum, t, dict(
+        initial_condition="standing wave", mode=mode, u0=u0, n=n,
+        stiffness=stiffness if isinstance(stiffness, str) else "array", equation="Eq 3.25"))
+
+
+def _dataset(u, v, pnum, t, attrs):
+    return xr.Dataset(
+        {"u": (("particle", "time"), u, {"long_name": "displacement"}),
+         "v": (("particle", "time"), v, {"long_name": "velocity"})},
+        coords={"particle": ("particle", pnum.astype(np.int64)), "time": ("time", t)},
+        attrs=attrs,
+    )
+
+
+def ordered_chain_modes(n):
+    """Closed-form modes of the ordered chain (unit masses and springs, fixed walls).
+
+    ``omega_j = 2 sin(j pi / (2 (N + 1)))``, ``S_ij = sqrt(2 / (N + 1)) sin(i j pi / (N + 1))``,
+    i, j = 1..N (columns M-orthonormal with M = I, signs as in ``eigenmodes``).
+
+    Erratum (Sect. 2.2.7): the thesis prints ``omega_j^2 = 2 sin^2(j pi / N)`` and eigenvectors
+    ``sin(i j pi / N)``, i = 1..N-1. For N moving particles between fixed walls the eigenvalues
+    of Eq 2.36 are ``4 sin^2(j pi / (2 (N + 1)))`` (the maximum frequency is 2, Eq 2.40, not
+    sqrt(2)) and the eigenvectors ``sin(i j pi / (N + 1))``.
+    """
+    n = V.positive_int("n", n)
+    j = np.arange(1, n + 1)
+    omega = 2.0 * np.sin(j * np.pi / (2.0 * (n + 1)))
+    S = np.sqrt(2.0 / (n + 1)) * np.sin(np.outer(j, j) * np.pi / (n + 1))
+    return omega, _fix_signs(S)
+
+
+__all__ = [
+    "cos_sin_table",
+    "eigenmodes",
+    "impulse_response",
+    "modal_coefficients",
+    "ordered_chain_modes",
+    "standing_wave",
+    "synthesize",
+]

@@ -1,0 +1,295 @@
+"""The ``granwave`` command.
+
+::
+
+    granwave list     [--profile P]                       datasets and the state of their files
+    granwave compute  NAME ...|all [--profile P] [--workers N] [--recompute] [--no-progress]
+    granwave claims   [--json] [--profile P]              the thesis's claims vs our values
+    granwave verify   [NAME ...] [--profile P] [--n-check K]   recompute fingerprints
+    granwave figures  --out DIR [--profile P] [--only NAME ...] [--format png]
+
+Global options: ``--data-root DIR`` (else ``$GRANWAVE_DATA``), ``-v`` / ``-q``.
+The profile defaults to ``$GRANWAVE_PROFILE`` or ``thesis``.
+Exit codes: 0 success, 1 failure (a verify mismatch, a missing optional module), 2 usage error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import math
+import numbers
+import os
+import sys
+from pathlib import Path
+
+__all__ = ["main", "build_parser"]
+
+log = logging.getLogger("granwave")
+
+EXIT_OK, EXIT_FAIL, EXIT_USAGE = 0, 1, 2
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _profile_default() -> str:
+    from granwave_core.datasets import default_profile
+
+    try:
+        return default_profile()
+    except ValueError as exc:
+        raise _UsageError(str(exc)) from None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``granwave``."""
+    p = argparse.ArgumentParser(
+        prog="granwave",
+        description="Datasets, claims and figures of the granwave thesis replication.")
+    p.add_argument("--data-root", metavar="DIR", default=None,
+                   help="data directory (default: $GRANWAVE_DATA or <repo>/data)")
+    p.add_argument("-v", "--verbose", action="count", default=0, help="more log output")
+    p.add_argument("-q", "--quiet", action="count", default=0, help="less log output")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND")
+    sub.required = True
+
+    def profile_opt(sp):
+        sp.add_argument("--profile", choices=("quick", "thesis"), default=None,
+                        help="parameter profile (default: $GRANWAVE_PROFILE or thesis)")
+
+    sp = sub.add_parser("list", help="list datasets and the state of their files")
+    profile_opt(sp)
+
+    sp = sub.add_parser("compute", help="compute (or load) datasets")
+    sp.add_argument("names", nargs="+", metavar="NAME", help="dataset names, or 'all'")
+    profile_opt(sp)
+    sp.add_argument("--workers", type=int, default=1,
+                    help="worker processes (0 = all CPUs; default 1)")
+    sp.add_argument("--recompute", action="store_true", help="recompute even if fresh")
+    sp.add_argument("--no-progress", action="store_true", help="no progress bars")
+
+    sp = sub.add_parser("claims", help="evaluate the thesis's quantitative claims")
+    sp.add_argument("--json", action="store_true", help="print a JSON list of records")
+    profile_opt(sp)
+
+    sp = sub.add_parser("verify", help="check stored data against recomputed realizations")
+    sp.add_argument("names", nargs="*", metavar="NAME", help="dataset names (default: all)")
+    profile_opt(sp)
+    sp.add_argument("--n-check", type=int, default=3, help="realizations per dataset (3)")
+
+    sp = sub.add_parser("figures", help="render the registered thesis figures")
+    sp.add_argument("--out", required=True, metavar="DIR", help="output directory")
+    profile_opt(sp)
+    sp.add_argument("--only", nargs="+", metavar="NAME", default=None, help="figure names")
+    sp.add_argument("--format", default="png", help="file format (png, pdf, svg; png)")
+    return p
+
+
+def _setup_logging(verbosity: int) -> None:
+    level = {-1: logging.WARNING, 0: logging.INFO}.get(max(min(verbosity, 1), -1), logging.DEBUG)
+    if verbosity < -1:
+        level = logging.ERROR
+    log.setLevel(level)
+    if not any(getattr(h, "_granwave_cli", False) for h in log.handlers):
+        h = logging.StreamHandler(sys.stderr)
+        h.setFormatter(logging.Formatter("granwave: %(levelname)s: %(message)s"))
+        h._granwave_cli = True
+        log.addHandler(h)
+        log.propagate = False
+
+
+def _table(rows: list[list[str]], header: list[str]) -> str:
+    cols = [header, *rows]
+    widths = [max(len(str(r[i])) for r in cols) for i in range(len(header))]
+    lines = ["  ".join(str(c).ljust(w) for c, w in zip(header, widths)).rstrip(),
+             "  ".join("-" * w for w in widths)]
+    lines += ["  ".join(str(c).ljust(w) for c, w in zip(r, widths)).rstrip() for r in rows]
+    return "\n".join(lines)
+
+
+# ------------------------------------------------------------------------------------------
+
+
+def _cmd_list(args) -> int:
+    from granwave_core import datasets
+
+    profile = args.profile or _profile_default()
+    rows = []
+    for spec in datasets.specs():
+        if profile in spec.profiles:
+            state = datasets.status(spec.name, profile, root=args.data_root)
+        else:
+            state = "n/a"
+        rows.append([spec.name, str(spec.chapter), ", ".join(spec.figures), state])
+    print(_table(rows, ["name", "chapter", "figures", f"{profile} file"]))
+    return EXIT_OK
+
+
+def _cmd_compute(args) -> int:
+    from granwave_core import datasets
+
+    profile = args.profile or _profile_default()
+    workers = args.workers
+    if workers < 0:
+        raise _UsageError(f"--workers must be >= 0, got {workers}")
+    if workers == 0:
+        workers = os.cpu_count() or 1
+    if args.names == ["all"]:
+        names = [s.name for s in datasets.specs() if profile in s.profiles]
+    else:
+        if "all" in args.names:
+            raise _UsageError("'all' cannot be combined with dataset names")
+        names = list(args.names)
+        for n in names:
+            try:
+                datasets.get_spec(n).params(profile)
+            except ValueError as exc:
+                raise _UsageError(str(exc)) from None
+    for n in names:
+        _, action, reason = datasets._get(n, profile, workers=workers, recompute=args.recompute,
+                                          progress=not args.no_progress, root=args.data_root)
+        path = datasets.data_path(n, profile, args.data_root)
+        why = "" if action == "loaded" else f" ({reason})"
+        print(f"{n}: {action} {path}{why}")
+    return EXIT_OK
+
+
+def _fmt(x) -> str:
+    if x is None:
+        return "-"
+    if isinstance(x, bool):
+        return str(x)
+    if isinstance(x, numbers.Integral):
+        return str(int(x))
+    if isinstance(x, numbers.Real):
+        v = float(x)
+        return repr(v) if not math.isfinite(v) else f"{v:.4g}"
+    if isinstance(x, (list, tuple)):
+        return "[" + ", ".join(_fmt(v) for v in x) + "]"
+    if hasattr(x, "tolist"):
+        return _fmt(x.tolist())
+    return str(x)
+
+
+def _load_optional(module: str, what: str):
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ModuleNotFoundError as exc:
+        if exc.name in (module, None) or (exc.name and module.startswith(exc.name + ".")):
+            print(f"granwave: {what} are not available: module {module} is missing",
+                  file=sys.stderr)
+            return None
+        raise
+
+
+def _cmd_claims(args) -> int:
+    profile = args.profile or _profile_default()
+    claims = _load_optional("granwave_core.claims", "claims")
+    if claims is None:
+        return EXIT_FAIL
+    results = claims.evaluate(profile)
+    records = claims.to_records(results)
+    if args.json:
+        print(json.dumps(records, indent=2, default=_json_default))
+        return EXIT_OK
+    rows = []
+    for r in records:
+        ours = _fmt(r.get("ours"))
+        if r.get("uncertainty") is not None:
+            ours = f"{ours} ± {_fmt(r.get('uncertainty'))}"
+        rows.append([str(r.get("id", "")), str(r.get("source", "")), _fmt(r.get("thesis")),
+                     ours, str(r.get("status", ""))])
+    print(_table(rows, ["id", "source", "thesis", "ours ± unc", "status"]))
+    counts: dict[str, int] = {}
+    for r in records:
+        counts[str(r.get("status"))] = counts.get(str(r.get("status")), 0) + 1
+    print("\n" + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + f" ({profile})")
+    return EXIT_OK
+
+
+def _json_default(x):
+    if hasattr(x, "tolist"):
+        return x.tolist()
+    return str(x)
+
+
+def _cmd_verify(args) -> int:
+    from granwave_core import datasets
+
+    profile = args.profile or _profile_default()
+    if args.n_check < 1:
+        raise _UsageError(f"--n-check must be >= 1, got {args.n_check}")
+    names = list(args.names) or None
+    if names:
+        for n in names:
+            try:
+                datasets.get_spec(n).params(profile)
+            except ValueError as exc:
+                raise _UsageError(str(exc)) from None
+    results = datasets.verify_all(profile, args.n_check, names=names, root=args.data_root)
+    rows = [[r.name, "skip" if r.skipped else ("ok" if r.ok else "FAIL"), r.message]
+            for r in results]
+    print(_table(rows, ["name", "result", "message"]))
+    failed = [r for r in results if not r.ok]
+    print(f"\n{len(results) - len(failed)} ok, {len(failed)} failed ({profile})")
+    return EXIT_FAIL if failed else EXIT_OK
+
+
+def _cmd_figures(args) -> int:
+    profile = args.profile or _profile_default()
+    import matplotlib
+
+    matplotlib.use("Agg")
+    figures = _load_optional("granwave_core.figures", "figures")
+    if figures is None:
+        return EXIT_FAIL
+    table = getattr(figures, "FIGURES", None)
+    if not isinstance(table, dict):
+        print("granwave: granwave_core.figures has no FIGURES dict", file=sys.stderr)
+        return EXIT_FAIL
+    names = args.only or sorted(table)
+    unknown = [n for n in names if n not in table]
+    if unknown:
+        raise _UsageError(f"unknown figures {unknown}; known: {sorted(table)}")
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    import matplotlib.pyplot as plt
+
+    for n in names:
+        fig = figures.render(n, profile, progress=False)
+        target = out / f"{n}.{args.format}"
+        fig.savefig(target)
+        plt.close(fig)
+        print(f"{n}: {target}")
+    return EXIT_OK
+
+
+_COMMANDS = {"list": _cmd_list, "compute": _cmd_compute, "claims": _cmd_claims,
+             "verify": _cmd_verify, "figures": _cmd_figures}
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run ``granwave`` with ``argv`` (default ``sys.argv[1:]``); return the exit code."""
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse: --help (0) or a usage error (2)
+        return int(exc.code) if isinstance(exc.code, int) else EXIT_USAGE
+    _setup_logging(args.verbose - args.quiet)
+    try:
+        return _COMMANDS[args.command](args)
+    except _UsageError as exc:
+        print(f"granwave {args.command}: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("granwave: interrupted (finished blocks are kept as checkpoints)", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

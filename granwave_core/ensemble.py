@@ -1,0 +1,536 @@
+"""Ensembles of random realizations: per-realization random streams and blocked execution.
+
+Design convention 5: a seed goes in and realization ``r`` gets its own stream
+``SeedSequence(seed, spawn_key=(r, *stream))``, so every realization can be recomputed on its
+own (that is how CI checks committed data, see :func:`granwave_core.datasets.verify`) and
+results do not depend on how realizations are grouped or scheduled.
+
+:func:`run_blocks` splits realizations ``0 .. n-1`` into *fixed* blocks ``[0, bs), [bs, 2 bs),
+...``. The block size belongs to the dataset definition, not to the scheduling: each block is
+computed by the same function call whether it runs in this process, in a worker process or on
+a dask cluster, and the per-block results are concatenated in block order. A caller that
+reduces them in a fixed order (``res["sum"].sum(axis=0)``) therefore gets bit-identical
+results for any number of workers and across interrupted and resumed runs.
+
+Reproducibility guards:
+
+* Every block runs with single-threaded BLAS (OpenBLAS / MKL / BLIS found in the process, via
+  ``threadpoolctl`` when installed, else through the libraries' own ``*_set_num_threads``),
+  because multi-threaded BLAS may sum in a thread-count dependent order.
+* Worker processes are started with the ``forkserver`` method (``spawn`` where it does not
+  exist): ``fork`` is unsafe in a process that already runs threads (numba, BLAS, tqdm). They
+  run with ``OMP_NUM_THREADS = OPENBLAS_NUM_THREADS = MKL_NUM_THREADS = NUMBA_NUM_THREADS = 1``
+  (and ``numba.set_num_threads(1)`` when numba is already loaded), so ``workers`` processes use
+  ``workers`` cores.
+
+Checkpoints: with ``checkpoint_dir`` each finished block is written atomically (temporary file
++ ``os.replace``) as ``block-00012.npz`` together with its realization range and a signature of
+the function and its keyword arguments. A restarted run loads the blocks whose range and
+signature match and computes only the others; a ``KeyboardInterrupt`` leaves the finished
+blocks intact and no partial file behind.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import ctypes
+import functools
+import hashlib
+import logging
+import numbers
+import os
+import pickle
+import signal
+import sys
+import uuid
+from collections.abc import Callable, Mapping
+from pathlib import Path
+
+import numpy as np
+
+__all__ = ["realization_rng", "block_ranges", "run_blocks", "blas_single_thread"]
+
+log = logging.getLogger("granwave")
+
+_RESERVED = ("__block__", "__signature__")
+_THREAD_ENV = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+               "NUMBA_NUM_THREADS", "VECLIB_MAXIMUM_THREADS", "BLIS_NUM_THREADS")
+
+
+def _nonneg_int(name: str, x) -> int:
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, (numbers.Integral, np.integer)):
+        raise ValueError(f"{name} must be an integer >= 0, got {x!r}")
+    if int(x) < 0:
+        raise ValueError(f"{name} must be an integer >= 0, got {int(x)}")
+    return int(x)
+
+
+def realization_rng(seed: int, r: int, *stream: int) -> np.random.Generator:
+    """Random generator of realization ``r`` (and optional sub-streams).
+
+    Parameters
+    ----------
+    seed : int
+        Root seed of the ensemble (>= 0).
+    r : int
+        Realization number (>= 0).
+    *stream : int
+        Further indices selecting an independent sub-stream (e.g. the mass distribution).
+
+    Returns
+    -------
+    numpy.random.Generator
+        ``default_rng(SeedSequence(seed, spawn_key=(r, *stream)))``: the same numbers for the
+        same ``(seed, r, *stream)`` whatever else is computed, in any process.
+    """
+    seed = _nonneg_int("seed", seed)
+    key = (_nonneg_int("r", r), *(_nonneg_int("stream", s) for s in stream))
+    return np.random.default_rng(np.random.SeedSequence(seed, spawn_key=key))
+
+
+def block_ranges(n_realizations: int, block_size: int) -> list[range]:
+    """The fixed blocks ``[0, bs), [bs, 2 bs), ...`` covering realizations ``0 .. n-1``."""
+    n = _nonneg_int("n_realizations", n_realizations)
+    bs = _nonneg_int("block_size", block_size)
+    if n < 1:
+        raise ValueError(f"n_realizations must be an integer >= 1, got {n}")
+    if bs < 1:
+        raise ValueError(f"block_size must be an integer >= 1, got {bs}")
+    return [range(s, min(s + bs, n)) for s in range(0, n, bs)]
+
+
+# ------------------------------------------------------------------------------------------
+# BLAS threads
+
+_BLAS_SYMBOLS = (
+    ("scipy_openblas_set_num_threads64_", "scipy_openblas_get_num_threads64_"),
+    ("scipy_openblas_set_num_threads", "scipy_openblas_get_num_threads"),
+    ("openblas_set_num_threads64_", "openblas_get_num_threads64_"),
+    ("openblas_set_num_threads", "openblas_get_num_threads"),
+    ("MKL_Set_Num_Threads", "MKL_Get_Max_Threads"),
+    ("bli_thread_set_num_threads", "bli_thread_get_num_threads"),
+)
+_blas_cache: dict[str, tuple | None] = {}
+
+
+def _blas_controls() -> list[tuple]:
+    """(set, get) ctypes functions of every BLAS library loaded in this process (Linux)."""
+    try:
+        with open("/proc/self/maps") as f:
+            paths = {line.split(None, 5)[-1].strip() for line in f if ".so" in line}
+    except OSError:
+        return []
+    out, seen = [], set()
+    for path in sorted(paths):
+        low = os.path.basename(path).lower()
+        if not any(s in low for s in ("blas", "mkl_rt", "blis")):
+            continue
+        if path not in _blas_cache:
+            ctl = None
+            try:
+                lib = ctypes.CDLL(path)
+            except OSError:
+                lib = None
+            if lib is not None:
+                for set_name, get_name in _BLAS_SYMBOLS:
+                    setter = getattr(lib, set_name, None)
+                    getter = getattr(lib, get_name, None)
+                    if setter is not None and getter is not None:
+                        getter.restype = ctypes.c_int
+                        setter.argtypes = [ctypes.c_int]
+                        setter.restype = None
+                        ctl = (setter, getter)
+                        break
+            _blas_cache[path] = ctl
+        ctl = _blas_cache[path]
+        if ctl is not None:
+            addr = ctypes.cast(ctl[0], ctypes.c_void_p).value
+            if addr not in seen:  # extension modules resolve to the library they link
+                seen.add(addr)
+                out.append(ctl)
+    return out
+
+
+@contextlib.contextmanager
+def blas_single_thread():
+    """Context manager: run the body with single-threaded BLAS, restoring the thread counts.
+
+    Uses ``threadpoolctl`` if installed; otherwise calls the ``*_set_num_threads`` functions of
+    the OpenBLAS / MKL / BLIS libraries loaded in the process (scipy's BLAS is loaded first so
+    that the limit is the same for every block). Without either it does nothing.
+    """
+    with contextlib.suppress(ImportError):
+        import scipy.linalg  # noqa: F401  (load scipy's BLAS now, not in the middle of a run)
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:
+        threadpool_limits = None
+    if threadpool_limits is not None:
+        with threadpool_limits(limits=1, user_api="blas"):
+            yield
+        return
+    saved = []
+    for setter, getter in _blas_controls():
+        try:
+            saved.append((setter, int(getter())))
+            setter(1)
+        except Exception:  # pragma: no cover - exotic library builds
+            pass
+    try:
+        yield
+    finally:
+        for setter, n in reversed(saved):
+            with contextlib.suppress(Exception):
+                setter(max(n, 1))
+
+
+def _worker_init() -> None:
+    """Worker process initializer: parent handles Ctrl-C; one thread per worker."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for var in _THREAD_ENV:
+        os.environ[var] = "1"
+    if "numba" in sys.modules:
+        with contextlib.suppress(Exception):
+            sys.modules["numba"].set_num_threads(1)
+
+
+# ------------------------------------------------------------------------------------------
+# calling a block
+
+
+def _call_block(func: Callable, realizations: range, kwargs: dict) -> dict:
+    """Run one block (in this process or a worker) and return its arrays."""
+    with blas_single_thread():
+        res = func(realizations=realizations, **kwargs)
+    if not isinstance(res, Mapping):
+        raise TypeError(
+            f"block function {_func_name(func)} must return a dict of arrays, "
+            f"got {type(res).__name__}")
+    return {k: np.asarray(v) for k, v in res.items()}
+
+
+def _check_block_result(res: dict, blk: range, func: Callable) -> None:
+    name = _func_name(func)
+    if not res:
+        raise ValueError(f"block function {name} returned an empty dict for {blk}")
+    for k, v in res.items():
+        if not isinstance(k, str) or not k or k in _RESERVED or "/" in k:
+            raise ValueError(f"block function {name} returned an invalid key {k!r}")
+        if v.ndim < 1:
+            raise ValueError(
+                f"block function {name}: result {k!r} must have a leading block axis "
+                f"(ndim >= 1), got a 0-d array for {blk}")
+        if v.dtype.hasobject:
+            raise ValueError(f"block function {name}: result {k!r} has object dtype")
+
+
+def _func_name(func) -> str:
+    if isinstance(func, functools.partial):
+        return f"partial({_func_name(func.func)})"
+    return f"{getattr(func, '__module__', '?')}.{getattr(func, '__qualname__', repr(func))}"
+
+
+def _feed(h, obj) -> None:
+    """Feed a deterministic description of ``obj`` into hash ``h``."""
+    if obj is None or isinstance(obj, (bool, str, bytes, numbers.Number, np.generic, range)):
+        h.update(f"{type(obj).__name__}:{obj!r};".encode())
+    elif isinstance(obj, np.ndarray):
+        a = np.ascontiguousarray(obj)
+        h.update(f"ndarray:{a.dtype.str}:{a.shape};".encode())
+        h.update(a.tobytes() if not a.dtype.hasobject else pickle.dumps(a.tolist()))
+    elif isinstance(obj, Mapping):
+        h.update(b"map{")
+        for k in sorted(obj, key=repr):
+            _feed(h, k)
+            _feed(h, obj[k])
+        h.update(b"}")
+    elif isinstance(obj, (list, tuple)):
+        h.update(f"{type(obj).__name__}[".encode())
+        for x in obj:
+            _feed(h, x)
+        h.update(b"]")
+    elif isinstance(obj, functools.partial):
+        h.update(b"partial(")
+        _feed(h, obj.func)
+        _feed(h, obj.args)
+        _feed(h, obj.keywords)
+        h.update(b")")
+    elif callable(obj) and hasattr(obj, "__qualname__"):
+        h.update(f"callable:{_func_name(obj)};".encode())
+    else:
+        try:
+            h.update(pickle.dumps(obj, protocol=4))
+        except Exception:
+            h.update(repr(obj).encode())
+
+
+def _signature(func, block_size: int, kwargs: dict) -> str:
+    h = hashlib.sha256()
+    _feed(h, func)
+    _feed(h, block_size)
+    _feed(h, kwargs)
+    return h.hexdigest()[:32]
+
+
+# ------------------------------------------------------------------------------------------
+# checkpoints
+
+
+def _block_path(checkpoint_dir: Path, i: int) -> Path:
+    return checkpoint_dir / f"block-{i:05d}.npz"
+
+
+def _save_block(path: Path, res: dict, blk: range, sig: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}-{uuid.uuid4().hex[:8]}")
+    try:
+        with open(tmp, "wb") as f:
+            np.savez(f, __block__=np.array([blk.start, blk.stop], dtype=np.int64),
+                     __signature__=np.array(sig), **res)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    finally:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+
+
+def _load_block(path: Path, blk: range, sig: str) -> dict | None:
+    if not path.exists():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            b = z["__block__"]
+            s = str(z["__signature__"])
+            if b.tolist() != [blk.start, blk.stop] or s != sig:
+                log.info("checkpoint %s is from another run definition; recomputing it", path)
+                return None
+            return {k: z[k] for k in z.files if k not in _RESERVED}
+    except Exception as exc:  # truncated / corrupt checkpoint: recompute the block
+        log.warning("checkpoint %s is unreadable (%s: %s); recomputing it",
+                    path, type(exc).__name__, exc)
+        return None
+
+
+# ------------------------------------------------------------------------------------------
+# schedulers
+
+
+def _mp_context():
+    import multiprocessing as mp
+
+    methods = mp.get_all_start_methods()
+    return mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+
+
+def _run_serial(func, todo, kwargs, on_done) -> None:
+    for i, blk in todo:
+        on_done(i, _call_block(func, blk, kwargs))
+
+
+def _run_processes(func, todo, kwargs, workers, on_done) -> None:
+    from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+
+    try:
+        pickle.dumps(func)
+    except Exception as exc:
+        raise ValueError(
+            f"with workers > 1 the block function must be a module-level function, "
+            f"got {func!r} ({type(exc).__name__}: {exc})") from None
+    ex = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=_mp_context(),
+                             initializer=_worker_init)
+    interrupted = False
+    try:
+        pending = {ex.submit(_call_block, func, blk, kwargs): i for i, blk in todo}
+        error = None
+        while pending:
+            done, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for fut in sorted(done, key=pending.get):
+                i = pending.pop(fut)
+                if fut.cancelled():
+                    continue
+                exc = fut.exception()
+                if exc is not None:
+                    if error is None:
+                        error = exc
+                        for other in pending:
+                            other.cancel()
+                    continue
+                on_done(i, fut.result())
+        if error is not None:
+            raise error
+    except KeyboardInterrupt:
+        interrupted = True
+        for proc in list(getattr(ex, "_processes", {}).values()):
+            with contextlib.suppress(Exception):
+                proc.terminate()
+        raise
+    finally:
+        ex.shutdown(wait=not interrupted, cancel_futures=True)
+
+
+def _run_dask(func, todo, kwargs, scheduler, on_done) -> None:
+    try:
+        import distributed
+    except ImportError as exc:  # pragma: no cover
+        raise ValueError("scheduler is a dask address or client, but distributed is not "
+                         "installed") from exc
+    own = False
+    if isinstance(scheduler, str):
+        if scheduler == "dask":
+            client = distributed.get_client()
+        else:
+            client = distributed.Client(scheduler)
+            own = True
+    else:
+        client = scheduler
+    tag = uuid.uuid4().hex[:12]
+    futures = []
+    try:
+        futures = [client.submit(_call_block, func, blk, kwargs, pure=False,
+                                 key=f"granwave-block-{tag}-{i:05d}") for i, blk in todo]
+        index = {f.key: i for f, (i, _) in zip(futures, todo)}
+        for fut in distributed.as_completed(futures):
+            on_done(index[fut.key], fut.result())
+    except BaseException:
+        with contextlib.suppress(Exception):
+            client.cancel(futures)
+        raise
+    finally:
+        if own:
+            client.close()
+
+
+def _resolve_scheduler(scheduler, workers: int):
+    if scheduler is None:
+        return "serial" if workers == 1 else "processes"
+    if isinstance(scheduler, str):
+        return scheduler if scheduler in ("serial", "processes") else "dask"
+    if hasattr(scheduler, "submit") and hasattr(scheduler, "gather"):
+        return "dask"
+    raise ValueError(
+        "scheduler must be None, 'serial', 'processes', 'dask', a dask.distributed address "
+        f"or Client, got {scheduler!r}")
+
+
+# ------------------------------------------------------------------------------------------
+
+
+def run_blocks(func: Callable[..., Mapping], n_realizations: int, *, block_size: int = 50,
+               workers: int = 1, checkpoint_dir: str | os.PathLike | None = None,
+               desc: str | None = None, progress: bool = True, scheduler=None,
+               **kwargs) -> dict[str, np.ndarray]:
+    """Compute an ensemble in fixed blocks of realizations and concatenate the results.
+
+    Parameters
+    ----------
+    func : callable
+        ``func(realizations=range(start, stop), **kwargs) -> dict[str, array]``. Every array
+        has a leading axis: ``len(realizations)`` for per-realization values, 1 for per-block
+        sums. All blocks must return the same keys with the same trailing shapes. With
+        ``workers > 1`` it must be a module-level (picklable) function and ``kwargs`` must be
+        picklable.
+    n_realizations : int
+        Number of realizations (>= 1); realizations are numbered ``0 .. n-1``.
+    block_size : int
+        Realizations per block. Part of the dataset definition: results reduced over blocks
+        depend on it, they do not depend on ``workers`` or ``scheduler``.
+    workers : int
+        Number of worker processes (1 = run in this process).
+    checkpoint_dir : path, optional
+        Directory for per-block checkpoints (created if needed). Finished blocks are loaded,
+        not recomputed; the directory is left in place (the store removes it after the final
+        dataset is written).
+    desc : str, optional
+        Label of the progress bar.
+    progress : bool
+        Show a tqdm progress bar over blocks (on stderr).
+    scheduler : None, "serial", "processes", "dask", str or distributed.Client
+        Where blocks run: None -> "serial" if ``workers == 1`` else "processes" (a
+        ``ProcessPoolExecutor`` with ``workers`` forkserver processes); "dask" -> the current
+        ``distributed`` client; another string -> the address of a dask scheduler; a
+        ``distributed.Client``. All give bit-identical results.
+    **kwargs
+        Passed to every call of ``func``.
+
+    Notes
+    -----
+    Blocks run with single-threaded BLAS everywhere; worker processes also run numba
+    single-threaded. A ``parallel=True`` numba kernel called by ``func`` must therefore give
+    the same bits for any thread count (parallelise over independent realizations, never
+    reduce across threads).
+
+    Returns
+    -------
+    dict of str -> numpy.ndarray
+        Per-block results concatenated along axis 0 in block order.
+
+    Raises
+    ------
+    ValueError
+        Bad arguments, or blocks returning inconsistent results.
+    """
+    blocks = block_ranges(n_realizations, block_size)
+    if isinstance(workers, bool) or not isinstance(workers, (numbers.Integral, np.integer)) \
+            or int(workers) < 1:
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    workers = int(workers)
+    if not callable(func):
+        raise ValueError(f"func must be callable, got {func!r}")
+    mode = _resolve_scheduler(scheduler, workers)
+
+    ckpt = Path(checkpoint_dir) if checkpoint_dir is not None else None
+    sig = _signature(func, int(block_size), kwargs)
+    results: list[dict | None] = [None] * len(blocks)
+    if ckpt is not None:
+        ckpt.mkdir(parents=True, exist_ok=True)
+        for i, blk in enumerate(blocks):
+            results[i] = _load_block(_block_path(ckpt, i), blk, sig)
+        n_loaded = sum(r is not None for r in results)
+        if n_loaded:
+            log.info("%s: resuming, %d of %d blocks loaded from %s",
+                     desc or _func_name(func), n_loaded, len(blocks), ckpt)
+    todo = [(i, blk) for i, blk in enumerate(blocks) if results[i] is None]
+
+    from tqdm import tqdm  # plain text bar on stderr (also in notebooks: no widgets needed)
+
+    bar = tqdm(total=len(blocks), initial=len(blocks) - len(todo), desc=desc, unit="block",
+               disable=not progress, file=sys.stderr, dynamic_ncols=True)
+
+    def on_done(i: int, res: dict) -> None:
+        res = {k: np.asarray(v) for k, v in res.items()}
+        _check_block_result(res, blocks[i], func)
+        if ckpt is not None:
+            _save_block(_block_path(ckpt, i), res, blocks[i], sig)
+        results[i] = res
+        bar.update(1)
+
+    try:
+        if todo:
+            if mode == "serial":
+                _run_serial(func, todo, kwargs, on_done)
+            elif mode == "processes":
+                _run_processes(func, todo, kwargs, workers, on_done)
+            else:
+                _run_dask(func, todo, kwargs, scheduler, on_done)
+    finally:
+        bar.close()
+    return _concatenate(results, blocks, func)
+
+
+def _concatenate(results: list[dict], blocks: list[range], func) -> dict[str, np.ndarray]:
+    keys = list(results[0])
+    out = {}
+    for i, res in enumerate(results):
+        if set(res) != set(keys):
+            raise ValueError(
+                f"block function {_func_name(func)} returned keys {sorted(res)} for block "
+                f"{blocks[i]}, expected {sorted(keys)} as for block {blocks[0]}")
+    for k in keys:
+        parts = [res[k] for res in results]
+        shapes = {p.shape[1:] for p in parts}
+        if len(shapes) != 1:
+            raise ValueError(
+                f"block function {_func_name(func)}: result {k!r} has different trailing "
+                f"shapes across blocks: {sorted(shapes)}")
+        out[k] = np.concatenate(parts, axis=0)
+    return out

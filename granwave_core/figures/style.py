@@ -1,0 +1,66 @@
+"""One explicit matplotlib style for every figure, so figure regression is reproducible.
+
+Only fonts shipped with matplotlib (DejaVu) are used; no TeX, no system fonts.
+"""
+
+from __future__ import annotations
+
+import contextlib
+
+import matplotlib
+
+STYLE = {
+    "figure.dpi": 100,
+    "savefig.dpi": 100,
+    "font.family": "DejaVu Sans",
+    "font.size": 9,
+    "axes.titlesize": 9,
+    "axes.labelsize": 9,
+    "legend.fontsize": 7,
+    "xtick.labelsize": 8,
+    "ytick.labelsize": 8,
+    "lines.linewidth": 1.2,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "axes.prop_cycle": matplotlib.cycler(
+        color=["#1b9e77", "#d95f02", "#7570b3", "#e7298a", "#66a61e", "#e6ab02", "#a6761d",
+               "#666666"]
+    ),
+    "text.usetex": False,
+    "mathtext.fontset": "dejavusans",
+    "svg.hashsalt": "granwave",
+    "path.simplify": False,
+}
+
+XI_COLORS = {0.0: "#000000", 0.01: "#444444", 0.05: "#7570b3", 0.1: "#1b9e77", 0.2: "#66a61e",
+             0.35: "#e6ab02", 0.5: "#d95f02", 0.8: "#e7298a"}
+DIST_STYLES = {"normal": dict(color="#1b9e77", ls="-"), "uniform": dict(color="#7570b3", ls="--"),
+               "binary": dict(color="#d95f02", ls=":")}
+
+
+def xi_color(xi: float) -> str:
+    """Colour of a disorder value, the same in every figure."""
+    return XI_COLORS.get(round(float(xi), 3), "#333333")
+
+
+@contextlib.contextmanager
+def style():
+    """Context manager applying :data:`STYLE`."""
+    with matplotlib.rc_context(STYLE):
+        yield
+
+
+def figure(*args, **kwargs):
+    """``plt.subplots`` under :data:`STYLE`, with constrained layout."""
+    import matplotlib.pyplot as plt
+
+    with style():
+        fig, ax = plt.subplots(*args, layout="constrained", **kwargs)
+    return fig, ax
+
+
+def label_panels(axes, start="a"):
+    """Write (a), (b), ... in the top-left corner of each axis."""
+    for i, ax in enumerate(getattr(axes, "flat", axes)):
+        ax.text(0.02, 0.96, f"({chr(ord(start) + i)})", transform=ax.transAxes, va="top",
+                ha="left", fontsize=9, fontweight="bold")

@@ -1,0 +1,69 @@
+"""Small helpers for the book pages: claims and tables as Markdown, computed, never typed in."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+
+def fmt(x, digits=4):
+    """Format a number, list or dict compactly for a table cell."""
+    if x is None:
+        return "—"
+    if isinstance(x, dict):
+        return "; ".join(f"{k}: {fmt(v, digits)}" for k, v in x.items())
+    if isinstance(x, (list, tuple, np.ndarray)):
+        return ", ".join(fmt(v, digits) for v in x)
+    if isinstance(x, (bool, np.bool_)):
+        return "yes" if x else "no"
+    if isinstance(x, (float, np.floating)):
+        if not np.isfinite(x):
+            return "—"
+        return f"{x:.{digits}f}" if abs(x) >= 1e-3 or x == 0 else f"{x:.2e}"
+    return str(x)
+
+
+def status_badge(status: str, errata: str | None = None) -> str:
+    mark = {"agrees": "✅ agrees", "disagrees": "❌ disagrees",
+            "not reproducible": "⚪ not reproducible"}.get(status, status)
+    if errata:
+        mark += f" ([erratum](errata.html#{errata}))"
+    return mark
+
+
+def claims_markdown(results, prefix: str = "", ids=None) -> str:
+    """A Markdown table of the claims whose id starts with ``prefix`` (or is in ``ids``)."""
+    rows = [r for r in results if (ids is None and r.id.startswith(prefix)) or
+            (ids is not None and r.id in ids)]
+    lines = ["| claim | source | thesis | ours | uncertainty | tolerance | status |",
+             "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        lines.append(
+            f"| {r.description} (`{r.id}`) | {r.source} | {fmt(r.thesis)} | {fmt(r.ours)} | "
+            f"{fmt(r.uncertainty)} | {fmt(r.tolerance)} | {status_badge(r.status, r.errata)} |"
+        )
+    return "\n".join(lines)
+
+
+def frame_markdown(df: pd.DataFrame, digits: int = 4) -> str:
+    """A DataFrame as a Markdown table with the project's number formatting."""
+    cols = list(df.columns)
+    lines = ["| " + " | ".join(map(str, cols)) + " |", "|" + "---|" * len(cols)]
+    for _, row in df.iterrows():
+        lines.append("| " + " | ".join(fmt(row[c], digits) for c in cols) + " |")
+    return "\n".join(lines)
+
+
+def side_by_side(df: pd.DataFrame, keycol: str) -> pd.DataFrame:
+    """Pivot a comparison frame (key, xi, marker, thesis, ours, ...) into 'thesis / ours' cells."""
+    def cell(g):
+        th, o, st = g["thesis"].iloc[0], g["ours"].iloc[0], g["status"].iloc[0]
+        mark = "" if st == "agrees" else (" ✗" if st == "disagrees" else "")
+        ths = "—" if pd.isna(th) else f"{th:.4f}"
+        return f"{ths} / {o:.4f}{mark}"
+
+    out = (df.groupby([keycol, "xi", "marker"], sort=False).apply(cell, include_groups=False)
+           .unstack("marker"))
+    order = [m for m in ("5%", "10%", "70%", "90%", "peak", "zero", "M1", "M2", "M3", "M4",
+                         "M5", "Xi", "Xi2") if m in out.columns]
+    return out[order].reset_index()
