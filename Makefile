@@ -68,6 +68,7 @@ $(STAMP): pyproject.toml constraints.txt
 	touch "$@"
 
 test: $(STAMP)
+	"$(VENV)/bin/ruff" check .
 	"$(PY)" -m pytest -n $(PYTEST_WORKERS) --dist load $(PYTEST_ARGS)
 	"$(PY)" -m granwave_core.cli verify
 

@@ -89,6 +89,8 @@ sphinx:
     mathjax_path: mathjax/tex-chtml.js
     nb_execution_raise_on_error: true
     nb_execution_show_tb: true
+    # Markdown printed by code cells (tables of our numbers) is parsed as MyST, like the text
+    nb_render_markdown_format: myst
     # No require.js / widget manager from a CDN on notebook pages.
     nb_ipywidgets_js: {}
     numfig: true

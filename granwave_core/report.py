@@ -24,10 +24,10 @@ def fmt(x, digits=4):
 
 
 def status_badge(status: str, errata: str | None = None) -> str:
-    mark = {"agrees": "✅ agrees", "disagrees": "❌ disagrees",
-            "not reproducible": "⚪ not reproducible"}.get(status, status)
+    mark = {"agrees": "✓ agrees", "disagrees": "✗ disagrees",
+            "not reproducible": "○ not reproducible"}.get(status, status)
     if errata:
-        mark += f" ([erratum](errata.html#{errata}))"
+        mark += f" ({{ref}}`erratum <{errata}>`)"
     return mark
 
 
@@ -45,13 +45,35 @@ def claims_markdown(results, prefix: str = "", ids=None) -> str:
     return "\n".join(lines)
 
 
+KEY_COLUMNS = ("particle", "particles", "xi", "chapter", "entries", "distribution")
+
+
 def frame_markdown(df: pd.DataFrame, digits: int = 4) -> str:
-    """A DataFrame as a Markdown table with the project's number formatting."""
+    """A DataFrame as a Markdown table with the project's number formatting (key columns such
+    as particle and xi printed as short numbers; ``|`` in cells escaped)."""
     cols = list(df.columns)
-    lines = ["| " + " | ".join(map(str, cols)) + " |", "|" + "---|" * len(cols)]
+
+    def cell(c, v):
+        text = f"{v:g}" if c in KEY_COLUMNS and isinstance(v, (int, float, np.number)) \
+            else fmt(v, digits)
+        return str(text).replace("|", "\\|")
+
+    lines = ["| " + " | ".join(str(c).replace("|", "\\|") for c in cols) + " |",
+             "|" + "---|" * len(cols)]
     for _, row in df.iterrows():
-        lines.append("| " + " | ".join(fmt(row[c], digits) for c in cols) + " |")
+        lines.append("| " + " | ".join(cell(c, row[c]) for c in cols) + " |")
     return "\n".join(lines)
+
+
+def claims_summary(results, prefix: str) -> str:
+    """One line per group of table-row claims: how many agree, and the rows that do not."""
+    rows = [r for r in results if r.id.startswith(prefix)]
+    bad = [r for r in rows if r.status != "agrees"]
+    text = f"Claims `{prefix}*`: {len(rows)} rows, {len(rows) - len(bad)} agree"
+    if bad:
+        text += ", disagreeing: " + "; ".join(
+            f"`{r.id}` {status_badge(r.status, r.errata)}" for r in bad)
+    return text + " (all values: {doc}`scorecard`, `granwave claims`)."
 
 
 def side_by_side(df: pd.DataFrame, keycol: str) -> pd.DataFrame:
@@ -60,7 +82,7 @@ def side_by_side(df: pd.DataFrame, keycol: str) -> pd.DataFrame:
         th, o, st = g["thesis"].iloc[0], g["ours"].iloc[0], g["status"].iloc[0]
         mark = "" if st == "agrees" else (" ✗" if st == "disagrees" else "")
         ths = "—" if pd.isna(th) else f"{th:.4f}"
-        return f"{ths} / {o:.4f}{mark}"
+        return f"{ths}\u00a0/\u00a0{o:.4f}{mark}"  # no-break: keep a cell on one line
 
     out = (df.groupby([keycol, "xi", "marker"], sort=False).apply(cell, include_groups=False)
            .unstack("marker"))

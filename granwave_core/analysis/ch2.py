@@ -208,10 +208,10 @@ def moments_table(moments: xr.Dataset, which: str, ensemble: int) -> pd.DataFram
         for xi in moments["xi"].values:
             r = {"distribution": d, "xi": float(xi)}
             for n in range(1, 6):
-                r[f"<M{n}>"] = float(mean.sel(distribution=d, xi=xi, moment=n))
+                r[f"⟨M{n}⟩"] = float(mean.sel(distribution=d, xi=xi, moment=n))
             v = float(var_scaled.sel(distribution=d, xi=xi))
             r["Xi"] = float(xi_raw.sel(distribution=d, xi=xi)) if key == "raw" else np.sqrt(v)
-            r["<(Xi/M1)^2>"] = v
+            r["⟨(Ξ/M1)²⟩"] = v
             rows.append(r)
     return pd.DataFrame(rows)
 
