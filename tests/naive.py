@@ -115,3 +115,24 @@ def naive_pick_markers(t, u, fractions=(0.05, 0.1, 0.7, 0.9), interp=False):
     else:
         out.append(t[zero[0]])
     return np.array(out)
+
+
+def naive_front_markers(t, u, rising=(0.1, 0.5), falling=(0.5, 0.1), interp=False):
+    """Chapter 5 markers of one signal: rising levels, peak, falling levels (first sample after
+    the peak with u <= g*peak), zero crossing -- written out with plain loops."""
+    base = naive_pick_markers(t, u, fractions=rising, interp=interp)  # rising..., peak, zero
+    u = list(u)
+    ip = int(np.argmax(u))
+    up = u[ip]
+    fall = []
+    for g in falling:
+        later = [m for m in range(ip + 1, len(u)) if u[m] <= g * up]
+        if not later:
+            fall.append(np.nan)
+        elif interp:
+            m = later[0]
+            fall.append(np.interp(g * up, [u[m], u[m - 1]], [t[m], t[m - 1]]))
+        else:
+            fall.append(t[later[0]])
+    n = len(rising)
+    return np.concatenate([base[: n + 1], fall, base[n + 1:]])

@@ -94,3 +94,23 @@ def test_notebook_executes(path: Path, monkeypatch):
         )
     if failure:  # outside the except block, so pytest does not print the chained traceback
         pytest.fail(failure, pytrace=False)
+    _check_figures_displayed(path, nb)
+
+
+FIGURE_CALL = re.compile(r"\b\w+\.fig\w*\([^)]*\);")
+
+
+def _check_figures_displayed(path: Path, nb) -> None:
+    """Every figure a cell draws (a ``X.figN_M(...);`` call) must appear among its outputs as
+    a PNG: a page whose figures silently vanish (for instance when the inline backend is
+    switched off by a style context) fails here, naming the cell."""
+    for index, cell in enumerate(nb.cells):
+        if cell.cell_type != "code":
+            continue
+        calls = len(FIGURE_CALL.findall(cell.source))
+        images = sum(1 for out in cell.get("outputs", [])
+                     if "image/png" in out.get("data", {}))
+        if images < calls:
+            where, head = _describe(nb, index)
+            pytest.fail(f"{path.name}: {where} draws {calls} figure(s) but displays {images}\n"
+                        f"--- cell source ---\n{head}", pytrace=False)

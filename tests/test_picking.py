@@ -147,3 +147,59 @@ def test_bad_input():
         pick_markers(t[::-1], np.ones(5))
     with pytest.raises(ValueError, match="distance must be > 0.0, got 0.0"):
         common_distance_velocity(1.0, 2.0, distance=0)
+
+
+# --- Chapter 5 front markers (both sides of the peak) ------------------------------------------
+
+def _pulse(t, t0=40.0, w=3.0):
+    return np.exp(-0.5 * ((t - t0) / w) ** 2) - 0.3 * np.exp(-0.5 * ((t - t0 - 9) / w) ** 2)
+
+
+@pytest.mark.parametrize("method", ["sample", "interp"])
+def test_front_markers_match_naive_twin(method):
+    from granwave_core.chain import front_markers
+    from naive import naive_front_markers
+
+    t = np.linspace(0, 100, 2001)
+    rng = np.random.default_rng(5)
+    us = np.stack([_pulse(t, 30 + 10 * rng.random(), 2 + rng.random()) for _ in range(5)])
+    got = front_markers(t, us, method=method)
+    for row, u in zip(got, us):
+        np.testing.assert_allclose(row, naive_front_markers(t, u, interp=method == "interp"),
+                                   rtol=1e-12, atol=1e-12)
+
+
+def test_front_markers_gaussian_half_width():
+    """For a Gaussian exp(-(t-t0)^2 / 2w^2) the 50 % points sit at t0 -+ w sqrt(2 ln 2)."""
+    from granwave_core.chain import FRONT_MARKERS, front_markers, front_width
+
+    t = np.linspace(0, 100, 20001)
+    u = np.exp(-0.5 * ((t - 50.0) / 4.0) ** 2)
+    m = dict(zip(FRONT_MARKERS, front_markers(t, u[None])[0]))
+    h = 4.0 * np.sqrt(2 * np.log(2))
+    assert m["50%L"] == pytest.approx(50 - h, abs=1e-6)
+    assert m["50%R"] == pytest.approx(50 + h, abs=1e-6)
+    assert m["10%R"] - m["10%L"] == pytest.approx(2 * 4.0 * np.sqrt(2 * np.log(10)), abs=1e-5)
+    assert np.isnan(m["ZC"])  # never crosses zero
+    assert front_width(m["peak"], m["50%L"]) == pytest.approx(h / 50, rel=1e-6)
+
+
+def test_front_markers_bad_levels():
+    from granwave_core.chain import front_markers
+
+    t = np.linspace(0, 1, 11)
+    with pytest.raises(ValueError, match="falling must be"):
+        front_markers(t, np.sin(t), falling=(1.5,))
+
+
+def test_front_markers_window_ignores_a_later_larger_pulse():
+    """With t_end before a second, larger pulse, the first pulse's markers are returned."""
+    from granwave_core.chain import front_markers
+
+    t = np.linspace(0, 100, 2001)
+    u = _pulse(t, 30.0, 2.0) + 2.0 * _pulse(t, 70.0, 2.0)
+    whole = front_markers(t, u[None])[0]
+    first = front_markers(t, u[None], t_end=50.0)[0]
+    assert whole[2] == pytest.approx(70.0, abs=0.05)
+    assert first[2] == pytest.approx(30.0, abs=0.05)
+    assert np.isnan(front_markers(t, u[None], t_end=20.0)[0][2])  # no peak before t = 20

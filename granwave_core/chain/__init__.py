@@ -1,7 +1,7 @@
 """The 1D granular chain (thesis Chapters 2, 3, 5; Appendices A-C).
 
 Public names from ``masses``, ``modes``, ``spectral``, ``picking`` and ``contacts`` are
-re-exported here; ``hertz_impulse`` (nonlinear Hertz chain, ``integrate``) is imported lazily.
+re-exported here, with the nonlinear Hertz chain of ``integrate``.
 """
 
 from granwave_core.chain.contacts import (
@@ -13,6 +13,12 @@ from granwave_core.chain.contacts import (
     hertz_stiffness,
     linearized_stiffness,
     spring_constants,
+)
+from granwave_core.chain.integrate import (
+    ContactOpenedError,
+    hertz_impulse,
+    hertz_verlet,
+    max_stable_dt,
 )
 from granwave_core.chain.masses import (
     DISTRIBUTIONS,
@@ -33,9 +39,12 @@ from granwave_core.chain.modes import (
 )
 from granwave_core.chain.picking import (
     FRACTIONS,
+    FRONT_MARKERS,
     MARKERS,
     METHODS,
     common_distance_velocity,
+    front_markers,
+    front_width,
     pick_markers,
     picking_velocity,
 )
@@ -52,24 +61,9 @@ from granwave_core.chain.spectral import (
     temporal_fft,
 )
 
-_LAZY = {"hertz_impulse": "granwave_core.chain.integrate"}
-
-
-def __getattr__(name):
-    if name in _LAZY:
-        import importlib
-
-        value = getattr(importlib.import_module(_LAZY[name]), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'granwave_core.chain' has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(list(globals()) + list(_LAZY))
-
-
 __all__ = [
+    "ContactOpenedError", "FRONT_MARKERS", "front_markers", "front_width", "hertz_verlet",
+    "max_stable_dt",
     "DISTRIBUTIONS", "FRACTIONS", "FREQ_BIN", "MARKERS", "METHODS", "STIFFNESS_FORMS",
     "STIFFNESS_NAMES", "SampleMoments", "WALL_MASS", "binned_statistic",
     "common_distance_velocity", "cos_sin_table", "distribution_moments", "dominant_frequency",

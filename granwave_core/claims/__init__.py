@@ -82,8 +82,9 @@ def to_frame(results):
 
 def evaluate(profile: str | None = None, chapters=None) -> list[ClaimResult]:
     """Evaluate every claim on the datasets of ``profile`` (default GRANWAVE_PROFILE/thesis)."""
+    import importlib
+
     from granwave_core import datasets
-    from granwave_core.claims import ch2
 
     profile = profile or datasets.default_profile()
     cache: dict[str, Any] = {}
@@ -93,10 +94,10 @@ def evaluate(profile: str | None = None, chapters=None) -> list[ClaimResult]:
             cache[name] = datasets.get(name, profile, progress=False)
         return cache[name]
 
-    modules = {2: ch2}
     out: list[ClaimResult] = []
-    for chap, mod in sorted(modules.items()):
-        if chapters is None or chap in chapters:
+    for name in datasets.chapter_modules(__name__):
+        mod = importlib.import_module(f"{__name__}.{name}")
+        if chapters is None or mod.CHAPTER in chapters:
             out.extend(mod.claims(get))
     return out
 
@@ -114,4 +115,25 @@ def trend(values, ses, direction: str, k: float = 2.0) -> tuple[bool, str]:
     total_ok = bool(total > k * math.hypot(s[0], s[-1]))
     why = (f"steps {'all' if steps_ok else 'not all'} {direction} (within {k} SE); "
            f"end-to-end change {sign * total:+.4g} (SE {math.hypot(s[0], s[-1]):.2g})")
+    return steps_ok and total_ok, why
+
+
+def trend_paired(values, replicates, direction: str, k: float = 2.0) -> tuple[bool, str]:
+    """:func:`trend` for values computed on the same realizations (common random numbers):
+    the SE of each step comes from the jackknife replicates of the step itself (``replicates``
+    of shape (blocks, n)), which is much smaller than the SEs of the values when they are
+    correlated."""
+    from granwave_core.datasets.ch2 import jackknife_se
+
+    v = np.asarray(values, dtype=float)
+    rep = np.asarray(replicates, dtype=float)
+    sign = -1.0 if direction == "decreasing" else 1.0
+    steps = np.diff(v) * sign
+    step_se = jackknife_se(np.diff(rep, axis=1), axis=0)
+    steps_ok = bool(np.all((steps > 0) | (np.abs(steps) <= k * step_se)))
+    total = (v[-1] - v[0]) * sign
+    total_se = float(jackknife_se(rep[:, -1] - rep[:, 0]))
+    total_ok = bool(total > k * total_se)
+    why = (f"steps {'all' if steps_ok else 'not all'} {direction} (within {k} SE of the paired "
+           f"differences); end-to-end change {sign * total:+.4g} (paired SE {total_se:.2g})")
     return steps_ok and total_ok, why

@@ -79,7 +79,13 @@ PROFILES = ("quick", "thesis")
 #: Registered specs by name.
 REGISTRY: dict[str, DatasetSpec] = {}
 
-_CHAPTER_MODULES = ("ch2", "ch3", "ch4", "ch5")
+def chapter_modules(package: str) -> list[str]:
+    """Names of the chapter modules (``ch*``) of a sub-package, sorted: one discovery rule for
+    datasets, figures and claims, so a new chapter module needs no registration elsewhere."""
+    import pkgutil
+
+    pkg = importlib.import_module(package)
+    return sorted(m.name for m in pkgutil.iter_modules(pkg.__path__) if m.name.startswith("ch"))
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
 
 
@@ -153,13 +159,8 @@ class VerifyResult:
 
 def _load_all() -> None:
     """Import the chapter modules (they register their specs); absent chapters are skipped."""
-    for mod in _CHAPTER_MODULES:
-        full = f"{__name__}.{mod}"
-        try:
-            importlib.import_module(full)
-        except ModuleNotFoundError as exc:
-            if exc.name != full:
-                raise
+    for mod in chapter_modules(__name__):
+        importlib.import_module(f"{__name__}.{mod}")
 
 
 def _same_source(a: DatasetSpec, b: DatasetSpec) -> bool:

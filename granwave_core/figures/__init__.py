@@ -6,9 +6,13 @@ the datasets of a profile and calls the function, so tests and the book share on
 
 from __future__ import annotations
 
-from granwave_core.figures import ch2
+import importlib
 
-FIGURES = {**ch2.FIGURES}
+from granwave_core.datasets import chapter_modules
+
+FIGURES = {}
+for _mod in chapter_modules(__name__):
+    FIGURES.update(importlib.import_module(f"{__name__}.{_mod}").FIGURES)
 
 
 def render(fig_id: str, profile: str | None = None, **kwargs):

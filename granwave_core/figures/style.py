@@ -45,9 +45,19 @@ def xi_color(xi: float) -> str:
 
 @contextlib.contextmanager
 def style():
-    """Context manager applying :data:`STYLE`."""
-    with matplotlib.rc_context(STYLE):
-        yield
+    """Context manager applying :data:`STYLE`.
+
+    ``interactive`` is carried out of the context: the notebook (inline) backend switches it on
+    when the first figure is drawn, and restoring the old value would stop every later figure
+    of a page from being displayed.
+    """
+    inter = matplotlib.is_interactive()
+    try:
+        with matplotlib.rc_context(STYLE):
+            yield
+            inter = matplotlib.is_interactive()
+    finally:
+        matplotlib.interactive(inter)
 
 
 def figure(*args, **kwargs):

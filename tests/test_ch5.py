@@ -1,0 +1,75 @@
+"""Chapter 5: the coherent-front pipeline of the nonlinear Hertz chain."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from granwave_core import datasets
+from granwave_core.analysis import ch5 as A
+from granwave_core.datasets import ch5 as D
+
+TINY = dict(seed=3, n=64, dt=1 / 256, t_max=48.0, n_sub=16, form="B7",
+            cases=[[0.0, 0.01], [0.3, 0.01], [0.3, 0.05]], realizations=6, block_size=2,
+            trace_particles=[8, 16])
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    root = tmp_path_factory.mktemp("ch5")
+    a = D.build_fronts(dict(TINY), workers=1, checkpoint_dir=root / "a", progress=False)
+    b = D.build_fronts(dict(TINY), workers=2, checkpoint_dir=root / "b", progress=False)
+    return a, b
+
+
+def test_fronts_identical_for_one_and_two_workers(tiny):
+    a, b = tiny
+    for var in ("u_mean", "markers", "markers_jk", "fp_umax", "energy_drift"):
+        np.testing.assert_array_equal(a[var].values, b[var].values, err_msg=var)
+
+
+def test_fingerprint_recomputes_stored_values(tiny):
+    a, _ = tiny
+    fp = D._fingerprint(dict(TINY), [1, 4])
+    np.testing.assert_array_equal(fp["fp_umax"], a["fp_umax"].values[[1, 4]])
+
+
+def test_energy_is_conserved_and_markers_are_ordered(tiny):
+    a, _ = tiny
+    assert float(a["energy_drift"].max()) < 5e-5  # O(dt^2): ~1e-6 at dt = 1/1024, 16x at 1/256
+    m = a["markers"].sel(rule="interp")
+    order = ["10%L", "50%L", "peak", "50%R", "10%R"]
+    t = np.stack([m.sel(marker=k).values for k in order], -1)
+    ok = np.all(np.isfinite(t), axis=-1)
+    assert ok.sum() > 10
+    assert np.all(np.diff(t[ok], axis=-1) > 0)
+
+
+def test_ordered_chain_is_deterministic_and_equals_a_direct_run(tiny):
+    from granwave_core.chain import hertz_impulse
+
+    a, _ = tiny
+    t = D.time_grid(TINY["t_max"], TINY["dt"], TINY["n_sub"])
+    direct = hertz_impulse(np.ones(64), 0.01, t, dt=TINY["dt"], particles=[8])
+    case = A.case_name(0.0, 0.01)
+    assert int(a["realizations_used"].sel(case=case)) == 1
+    peak = float(a["markers"].sel(case=case, particle=8, rule="sample", marker="peak"))
+    assert peak == t[int(np.argmax(direct["u"].values[0]))]
+    np.testing.assert_array_equal(a["u_mean"].sel(case=case, trace_particle=8).values,
+                                  direct["u"].values[0].astype(np.float32))
+
+
+def test_ordered_width_exponent_close_to_two_thirds():
+    """Oracle: the linear ordered chain's front is an Airy front of width ~ i^(1/3) arriving
+    at t ~ i, so W ~ i^(-2/3) asymptotically; over 32 <= i <= 400 the local slope is within
+    0.02 of it (quick profile, which has the full ordered chain)."""
+    fr = datasets.get("ch5_fronts", "quick", progress=False)
+    q, se, syst = A.width_exponent(fr)
+    assert abs(float(q.sel(case=A.case_name(0.0, 0.001))) + 2 / 3) < 0.02
+
+
+def test_scaled_response_peaks_at_one():
+    fr = datasets.get("ch5_fronts", "quick", progress=False)
+    x, y = A.scaled_response(fr, A.case_name(0.0, 0.1), 100)
+    k = int(np.argmax(y))
+    assert y[k] == pytest.approx(1.0) and x[k] == pytest.approx(1.0, abs=0.01)
