@@ -74,3 +74,32 @@ __all__ = [
     "sample_moments", "spring_constants", "standing_wave", "synthesize", "temporal_fft",
     "truncated_normal_moments",
 ]
+
+from granwave_core.chain.energy import (  # noqa: E402
+    BIN_WIDTH,
+    N_BINS,
+    bin_energy,
+    bin_index,
+    energy_moments,
+    normalized_bins,
+    particle_energies,
+    stiffness_force,
+    wavenumber_energy,
+    wavenumber_grid,
+)
+from granwave_core.chain.master import (  # noqa: E402
+    assemble_q,
+    fit_procedure1,
+    fit_procedure2_decay,
+    fit_procedure2_rise,
+    integrate_master,
+    master_distance,
+    procedure2_column,
+)
+
+__all__ += [
+    "BIN_WIDTH", "N_BINS", "bin_energy", "bin_index", "energy_moments", "normalized_bins",
+    "particle_energies", "stiffness_force", "wavenumber_energy", "wavenumber_grid",
+    "assemble_q", "fit_procedure1", "fit_procedure2_decay", "fit_procedure2_rise",
+    "integrate_master", "master_distance", "procedure2_column",
+]

@@ -1,0 +1,97 @@
+"""Benchmark: energy evolution of the first-particle impulse (Chapter 3, N = 1024).
+
+One realization, normal masses xi = 0.35, t = linspace(0, 1024, 8192) (dt = 0.125015):
+
+* ours (what ``datasets.ch3`` does): synthesize u and v at all particles only at the samples
+  the figures need (the 8 snapshots of Figs 3.2-3.4, every 8th sample plus the first 64 for
+  R(t) and r^2(t) of Figs 3.6-3.7) and particles 1 and 2 at every sample for TE_1(t) (Fig 3.5),
+  then energies (``chain.energy``);
+* direct: synthesize u and v of every particle at every one of the 8192 samples (O(N^2 T)),
+  then the same energies, R(t), r^2(t) and TE_1(t), and take the snapshots.
+
+Both give the same R(t), r^2(t), TE_1(t) and snapshots (checked). Run from the repository root:
+``python benchmarks/bench_ch3.py``; results go to benchmarks/results/bench_ch3.json.
+Single-threaded BLAS as in bench_ch2 (ensembles are parallelized over processes).
+"""
+
+from __future__ import annotations
+
+import os
+
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # before numpy is imported
+
+import json  # noqa: E402
+import platform  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from granwave_core.chain import (  # noqa: E402
+    eigenmodes,
+    energy_moments,
+    particle_energies,
+    spring_constants,
+    synthesize,
+)
+from granwave_core.datasets import ch3 as D  # noqa: E402
+
+P = dict(n=1024, v0=0.01, t_max=1024.0, n_t=8192, stride=8, n_early=64,
+         snap_times=list(D.SNAP_TIMES), stiffness="hertz")
+
+
+def ours(b):
+    te_snap, r, r2, te1 = D._impulse_one(b, P)
+    return te_snap, r, r2, te1
+
+
+def direct(b, chunk=512):
+    t, t_r = D.impulse_grids(P["t_max"], P["n_t"], P["stride"], P["n_early"])
+    k = spring_constants(b, "hertz")
+    omega, S = eigenmodes(b, "hertz")
+    w0 = S[0] * P["v0"] * b[0]
+    R = np.empty(t.size)
+    R2 = np.empty(t.size)
+    te1 = np.empty(t.size)
+    snap_idx = D.nearest(t, P["snap_times"])
+    snaps = np.empty((len(snap_idx), b.size))
+    for s in range(0, t.size, chunk):
+        tt = t[s:s + chunk]
+        u, v = synthesize(omega, S, np.zeros(b.size), w0, tt)
+        te = particle_energies(b, u, v, k)[2]
+        _, R[s:s + chunk], R2[s:s + chunk] = energy_moments(te)
+        te1[s:s + chunk] = te[0]
+        for j, i in enumerate(snap_idx):
+            if s <= i < s + chunk:
+                snaps[j] = te[:, i - s]
+    sel = np.searchsorted(t, t_r)
+    return snaps, R[sel], R2[sel], te1
+
+
+def main():
+    b = D.chain_masses(20183, 0, 0.35, 1024)
+    ours(b)  # warm-up (numba)
+    t0 = time.perf_counter()
+    a = ours(b)
+    t_ours = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    d = direct(b)
+    t_direct = time.perf_counter() - t0
+    for x, y in zip(a, d):
+        assert np.allclose(x, y, rtol=1e-8, atol=1e-18), "ours and direct differ"
+    res = dict(benchmark="ch3 energy evolution, N = 1024, one realization",
+               seconds_ours=round(t_ours, 3), seconds_direct=round(t_direct, 3),
+               speedup=round(t_direct / t_ours, 2), python=platform.python_version(),
+               blas_threads=os.environ.get("OPENBLAS_NUM_THREADS"))
+    print(json.dumps(res, indent=1))
+    out = Path(__file__).resolve().parent / "results"
+    out.mkdir(exist_ok=True)
+    (out / "bench_ch3.json").write_text(json.dumps(res, indent=1) + "\n")
+
+
+if __name__ == "__main__":
+    main()
