@@ -193,6 +193,11 @@ def _validate_spec(spec: DatasetSpec) -> None:
         raise ValueError(f"spec.fingerprint must be callable or None, got {spec.fingerprint!r}")
 
 
+def profiles(quick: dict, thesis: dict, **common) -> dict:
+    """The ``profiles`` of a DatasetSpec: parameters shared by both profiles plus each one's."""
+    return {"quick": {**common, **quick}, "thesis": {**common, **thesis}}
+
+
 def register(spec: DatasetSpec, replace: bool = False) -> DatasetSpec:
     """Add ``spec`` to :data:`REGISTRY`.
 

@@ -34,7 +34,7 @@ from granwave_core.chain import (
     synthesize,
     temporal_fft,
 )
-from granwave_core.datasets import DatasetSpec, register
+from granwave_core.datasets import DatasetSpec, profiles, register
 from granwave_core.ensemble import realization_rng, run_blocks
 
 MODEL_VERSION = "ch2-1"
@@ -555,15 +555,11 @@ def build_moments(p, *, workers=1, checkpoint_dir=None, progress=True):
 _COMMON = dict(t_max=T_MAX, n_t=N_T, v0=V0)
 
 
-def _profiles(quick: dict, thesis: dict, **common) -> dict:
-    return {"quick": {**common, **quick}, "thesis": {**common, **thesis}}
-
-
 SPECS = [
     DatasetSpec(
         name="ch2_moments", chapter=2, model_version=MODEL_VERSION,
         description="Moments of the three mass distributions (Tables 2.1-2.3)",
-        profiles=_profiles(dict(realizations=40, ensembles=[20, 40], block_size=20),
+        profiles=profiles(dict(realizations=40, ensembles=[20, 40], block_size=20),
                            dict(realizations=10000, ensembles=[500, 10000], block_size=1000),
                            seed=20180, n=N, distributions=list(DISTRIBUTIONS), xi=list(XI)),
         build=build_moments, fingerprint=_moments_fingerprint,
@@ -572,7 +568,7 @@ SPECS = [
     DatasetSpec(
         name="ch2_traces", chapter=2, model_version=MODEL_VERSION,
         description="Ensemble-mean impulse responses and velocity picking",
-        profiles=_profiles(dict(realizations=20, block_size=5),
+        profiles=profiles(dict(realizations=20, block_size=5),
                            dict(realizations=500, block_size=25),
                            seed=20180, distributions=list(DISTRIBUTIONS), xi=list(XI),
                            particles=list(PICK_PARTICLES), trace_particles=list(TRACE_PARTICLES),
@@ -583,7 +579,7 @@ SPECS = [
     DatasetSpec(
         name="ch2_traces_10000", chapter=2, model_version=MODEL_VERSION,
         description="10000-realization mean response, xi = 0.5 (Fig 2.6 a, b)",
-        profiles=_profiles(dict(realizations=40, first=20, block_size=10),
+        profiles=profiles(dict(realizations=40, first=20, block_size=10),
                            dict(realizations=10000, first=500, block_size=250),
                            seed=20180, xi=0.5, particles=list(TRACE_PARTICLES), **_COMMON),
         build=build_big, fingerprint=_big_fingerprint, figures=("Fig 2.6",),
@@ -591,7 +587,7 @@ SPECS = [
     DatasetSpec(
         name="ch2_peaks", chapter=2, model_version=MODEL_VERSION,
         description="Peak arrival at every particle (Fig 2.7 f)",
-        profiles=_profiles(dict(realizations=10, block_size=5),
+        profiles=profiles(dict(realizations=10, block_size=5),
                            dict(realizations=500, block_size=100),
                            seed=20180, xi=list(XI), n=N, **_COMMON),
         build=build_peaks, fingerprint=_peaks_fingerprint, figures=("Fig 2.7",),
@@ -599,7 +595,7 @@ SPECS = [
     DatasetSpec(
         name="ch2_spectral", chapter=2, model_version=MODEL_VERSION,
         description="Participation ratio, DOS, eigenmode energy, <Omega(k)>",
-        profiles=_profiles(dict(realizations=20, block_size=5),
+        profiles=profiles(dict(realizations=20, block_size=5),
                            dict(realizations=500, block_size=25),
                            seed=20180, xi=list(XI), n=N, v0=V0, bin_width=2.5 / 32,
                            omega_max=10.0),
@@ -609,14 +605,14 @@ SPECS = [
     DatasetSpec(
         name="ch2_fft", chapter=2, model_version=MODEL_VERSION,
         description="Temporal and 2D FFT of single realizations (Fig 2.9)",
-        profiles=_profiles({}, {}, seed=20180, xi=[0.0, 0.01, 0.35], skip=5, omega_max=3.0,
+        profiles=profiles({}, {}, seed=20180, xi=[0.0, 0.01, 0.35], skip=5, omega_max=3.0,
                            **_COMMON),
         build=build_fft, fingerprint=_fft_fingerprint, figures=("Fig 2.9",),
     ),
     DatasetSpec(
         name="ch2_hertz", chapter=2, model_version=MODEL_VERSION,
         description="Nonlinear Hertz vs linearized chain (Figs 2.3, 2.4)",
-        profiles=_profiles(
+        profiles=profiles(
             dict(v0_scan=list(np.round(np.logspace(-3, 0, 7), 6))),
             dict(v0_scan=list(np.round(np.logspace(-3, 0, 16), 6))),
             seed=20180, dt=0.00038147, cases=[[0.1, 100], [0.35, 130]],

@@ -42,7 +42,7 @@ from granwave_core.chain import (
     wavenumber_grid,
 )
 from granwave_core.chain.master import fit_procedure1, procedure2_column
-from granwave_core.datasets import DatasetSpec, register
+from granwave_core.datasets import DatasetSpec, profiles, register
 from granwave_core.datasets.ch2 import jackknife_blocks
 from granwave_core.ensemble import realization_rng, run_blocks
 
@@ -458,15 +458,11 @@ def _single_fingerprint(p, realizations):
 # registry
 
 
-def _profiles(quick: dict, thesis: dict, **common) -> dict:
-    return {"quick": {**common, **quick}, "thesis": {**common, **thesis}}
-
-
 SPECS = [
     DatasetSpec(
         name="ch3_impulse", chapter=3, model_version=MODEL_VERSION,
         description="First-particle impulse N = 1024: <TE_p>, <TE_1(t)>, <R(t)>, <r^2(t)>",
-        profiles=_profiles(dict(realizations=4, block_size=2),
+        profiles=profiles(dict(realizations=4, block_size=2),
                            dict(realizations=500, block_size=25),
                            seed=20183, n=1024, v0=V0, xi=[0.0, 0.05, 0.1, 0.35], t_max=1024.0,
                            n_t=8192, stride=8, n_early=64, snap_times=list(SNAP_TIMES),
@@ -477,7 +473,7 @@ SPECS = [
     DatasetSpec(
         name="ch3_residual", chapter=3, model_version=MODEL_VERSION,
         description="Residual source energy at t ~ 500 vs xi (Fig 3.5b)",
-        profiles=_profiles(dict(realizations=4, block_size=2),
+        profiles=profiles(dict(realizations=4, block_size=2),
                            dict(realizations=100, block_size=10),
                            seed=20183, n=1024, v0=V0,
                            xi=[0.02, 0.05, 0.1, 0.15, 0.2, 0.25, 0.35, 0.5],
@@ -487,7 +483,7 @@ SPECS = [
     DatasetSpec(
         name="ch3_centre", chapter=3, model_version=MODEL_VERSION,
         description="Centre impulse N = 2049: <TE_p> at t ~ 750 (Fig 3.8)",
-        profiles=_profiles(dict(realizations=2, block_size=1),
+        profiles=profiles(dict(realizations=2, block_size=1),
                            dict(realizations=500, block_size=25),
                            seed=20183, n=2049, v0=V0, xi=[0.1, 0.35], t_max=1024.0, n_t=4096,
                            snap_times=[500.0, 750.0], stiffness=STIFFNESS),
@@ -496,7 +492,7 @@ SPECS = [
     DatasetSpec(
         name="ch3_standing", chapter=3, model_version=MODEL_VERSION,
         description="Standing waves N = 256, xi = 0.35: binned spectral energy and Q",
-        profiles=_profiles(dict(realizations=4, block_size=2),
+        profiles=profiles(dict(realizations=4, block_size=2),
                            dict(realizations=100, block_size=10),
                            seed=20183, n=256, xi=0.35, u0=U0,
                            modes=list(Q_MODES) + list(EXTRA_MODES), featured_modes=[85, 70],
@@ -509,7 +505,7 @@ SPECS = [
     DatasetSpec(
         name="ch3_standing_single", chapter=3, model_version=MODEL_VERSION,
         description="Single standing-wave realizations (Figs 3.9-3.12a)",
-        profiles=_profiles({}, {}, seed=20183, n=256, xi=[0.0, 0.35], u0=U0, mode=1,
+        profiles=profiles({}, {}, seed=20183, n=256, xi=[0.0, 0.35], u0=U0, mode=1,
                            t_max=512.0, n_t=513, spec_xi=0.35, spec_modes=[85, 38],
                            t_spec=64.0, n_spec=257, stiffness=STIFFNESS),
         build=build_standing_single, fingerprint=_single_fingerprint,
