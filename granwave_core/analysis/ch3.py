@@ -131,36 +131,33 @@ def residual_exponent(residual, key="te1_win", xi_range=(0.0, 1.0)):
     return float(g[0]), se, xi[sel], means, ses
 
 
-def local_exponents(impulse, windows=((2, 8), (10, 30), (30, 100), (100, 300), (300, 800))):
-    """Slope of log <r^2> vs log t in each time window, per xi, with jackknife SE."""
+def _windowed_slopes(impulse, mean, reps, windows, slope):
+    """``slope(t, y)`` of ``impulse[mean]`` in each time window, per xi, with the jackknife SE
+    from the block replicates ``impulse[reps]``: {xi: [(value, se), ...]}."""
     t = impulse["time_r"].values
     out = {}
     for x, xi in enumerate(impulse["xi"].values):
         rows = []
         for lo, hi in windows:
             sel = (t >= lo) & (t <= hi)
-            a = _fit_loglog(t[sel], impulse["r2_mean"].values[x, sel])[0]
-            jk = np.array([_fit_loglog(t[sel], impulse["r2_jk"].values[b, x, sel])[0]
+            a = slope(t[sel], impulse[mean].values[x, sel])
+            jk = np.array([slope(t[sel], impulse[reps].values[b, x, sel])
                            for b in range(impulse.sizes["block"])])
             rows.append((float(a), float(jackknife_se(jk))))
         out[float(xi)] = rows
     return windows, out
+
+
+def local_exponents(impulse, windows=((2, 8), (10, 30), (30, 100), (100, 300), (300, 800))):
+    """Slope of log <r^2> vs log t in each time window, per xi, with jackknife SE."""
+    return _windowed_slopes(impulse, "r2_mean", "r2_jk", windows,
+                            lambda t, y: _fit_loglog(t, y)[0])
 
 
 def r_speed(impulse, windows=((50, 150), (600, 800))):
     """Speed d<R>/dt (linear fit) in an early and a late window, per xi, with jackknife SE."""
-    t = impulse["time_r"].values
-    out = {}
-    for x, xi in enumerate(impulse["xi"].values):
-        rows = []
-        for lo, hi in windows:
-            sel = (t >= lo) & (t <= hi)
-            a = np.polyfit(t[sel], impulse["R_mean"].values[x, sel], 1)[0]
-            jk = np.array([np.polyfit(t[sel], impulse["R_jk"].values[b, x, sel], 1)[0]
-                           for b in range(impulse.sizes["block"])])
-            rows.append((float(a), float(jackknife_se(jk))))
-        out[float(xi)] = rows
-    return windows, out
+    return _windowed_slopes(impulse, "R_mean", "R_jk", windows,
+                            lambda t, y: np.polyfit(t, y, 1)[0])
 
 
 def front_arrival_ordered(c=np.sqrt(1.5), n=1024):

@@ -72,6 +72,15 @@ def fig5_4(fronts):
     return fig
 
 
+def _scaled_axes(fig, ax, ylabel):
+    """Axes of the rescaled responses (Figs 5.5-5.7): t / t_peak around 1."""
+    ax.set_xlim(0.7, 1.3)
+    ax.set_xlabel(r"$t / t_\mathrm{peak}$")
+    ax.set_ylabel(ylabel)
+    ax.legend(loc="upper right")
+    return fig
+
+
 def _scaled(ax, fronts, case, q, **kw):
     ts, us = A.scaled_response(fronts, case, q)
     ax.plot(ts, us, **kw)
@@ -84,11 +93,7 @@ def fig5_5(fronts):
     c = A.case_name(0.0, 0.1)
     for q, col in ((100, "k"), (150, "#d95f02")):
         _scaled(ax, fronts, c, q, color=col, label=f"particle {q}")
-    ax.set_xlim(0.7, 1.3)
-    ax.set_xlabel(r"$t / t_\mathrm{peak}$")
-    ax.set_ylabel(r"$u / A_\mathrm{peak}$")
-    ax.legend(loc="upper right")
-    return fig
+    return _scaled_axes(fig, ax, r"$u / A_\mathrm{peak}$")
 
 
 @styled
@@ -97,11 +102,7 @@ def fig5_6(fronts):
     fig, ax = plt.subplots(figsize=(5, 3.2), layout="constrained")
     for v0, kw in ((0.001, dict(color="k", lw=2.2)), (0.1, dict(color="#e6ab02", ls="--"))):
         _scaled(ax, fronts, A.case_name(0.0, v0), 100, label=rf"$v_0$ = {v0:g}", **kw)
-    ax.set_xlim(0.7, 1.3)
-    ax.set_xlabel(r"$t / t_\mathrm{peak}$")
-    ax.set_ylabel(r"$u / A_\mathrm{peak}$")
-    ax.legend(loc="upper right")
-    return fig
+    return _scaled_axes(fig, ax, r"$u / A_\mathrm{peak}$")
 
 
 @styled
@@ -111,11 +112,7 @@ def fig5_7(fronts):
     for c in _cases(fronts, v0=0.1):
         xi = float(fronts["case_xi"].sel(case=c))
         _scaled(ax, fronts, c, 100, color=xi_color(xi), label=rf"$\xi$ = {xi:g}")
-    ax.set_xlim(0.7, 1.3)
-    ax.set_xlabel(r"$t / t_\mathrm{peak}$")
-    ax.set_ylabel(r"$\langle u\rangle / A_\mathrm{peak}$")
-    ax.legend(loc="upper right")
-    return fig
+    return _scaled_axes(fig, ax, r"$\langle u\rangle / A_\mathrm{peak}$")
 
 
 def _width_panel(ax, fronts, cases, label_fn, style_fn):
