@@ -1,0 +1,194 @@
+"""Every figure and table of the thesis, and whether the book regenerates it.
+
+The inventory ``data/thesis/inventory.csv`` lists every "Figure X.Y" and "Table X.Y" of the
+thesis (parsed from the captions of the thesis text; Tables 2.1 and 2.3 lost their captions in
+the text copy and are listed from Sect. 2.2.6). Only items the code cannot regenerate carry a
+``status`` and ``reason`` there. The status shown in the book is derived from the code:
+
+* **regenerated**: the figure is drawn by a function of the figure registry
+  (:data:`granwave_core.figures.FIGURES`, ids such as ``"fig2_5"``) or the table is produced by
+  a function of :data:`TABLES`; the book page is the page whose code calls that function;
+* **partly regenerated**: registered, but the inventory says only part of it can be
+  regenerated (Figs 5.17-5.18: a simulation in place of unpublished measurements);
+* **not reproducible**: the inventory's reason (a schematic, a photograph, unpublished data);
+* **not yet regenerated**: planned (inventory status ``planned``) but not registered yet.
+
+An inventory item with no status that no registered function regenerates is an error
+(:func:`problems` lists it), so the counts cannot silently drift.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib
+import re
+from pathlib import Path
+
+import pandas as pd
+
+ROOT = Path(__file__).resolve().parent.parent
+INVENTORY = ROOT / "data" / "thesis" / "inventory.csv"
+BOOK = ROOT / "book"
+
+#: The statuses, in the order the book counts them.
+STATUSES = ("regenerated", "partly regenerated", "not reproducible", "not yet regenerated")
+#: Inventory statuses allowed in the csv (empty: the code must regenerate it).
+INVENTORY_STATUSES = ("", "planned", "partly regenerated", "not reproducible")
+
+#: Thesis tables -> "module:function" producing the book's version of the table. This is the
+#: one registry of tables (figures have ``granwave_core.figures.FIGURES``); Chapter 4's Table
+#: 4.1 is added here when its function exists.
+TABLES = {
+    "Table 2.1": "granwave_core.analysis.ch2:moments_table",
+    "Table 2.2": "granwave_core.analysis.ch2:table2_2",
+    "Table 2.3": "granwave_core.analysis.ch2:moments_table",
+    "Table 2.4": "granwave_core.analysis.ch2:table2_4",
+    "Table 2.5": "granwave_core.analysis.ch2:table2_5",
+    "Table 2.6": "granwave_core.analysis.ch2:table2_6",
+}
+
+#: Registered figure ids that draw no numbered thesis figure (illustrations of the book).
+BOOK_ONLY_FIGURES = {
+    "fig1_dispersion": "illustration of Sect. 1.1 (dispersion of the ordered and a disordered "
+                       "chain); the thesis has no such figure",
+}
+
+_CAPTION = re.compile(r"^\s*(Figure|Table) ([0-9]+|[A-D])\.([0-9]+):", re.M)
+_FIG_ID = re.compile(r"^fig(\d+)_(\d+(?:_\d+)*)(?:_[a-z]+)?$")
+
+
+def thesis_captions(text: str) -> list[str]:
+    """Ids ("Figure 2.5", "Table 2.2") of every caption "Figure X.Y:" / "Table X.Y:" in ``text``."""
+    return [f"{k} {c}.{n}" for k, c, n in _CAPTION.findall(text)]
+
+
+def read_inventory(path=INVENTORY) -> pd.DataFrame:
+    """The inventory as a DataFrame (empty strings, not NaN, for missing fields)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    cols = ["id", "chapter", "caption", "same_as", "status", "reason"]
+    if rows and set(cols) - set(rows[0]):
+        raise ValueError(f"inventory columns must include {cols}, got {list(rows[0])}")
+    return pd.DataFrame(rows, columns=cols).fillna("")
+
+
+def figure_items(fig_id: str) -> list[str]:
+    """Thesis figures drawn by a registered figure id: "fig2_5" -> ["Figure 2.5"],
+    "fig5_17_18_sim" -> ["Figure 5.17", "Figure 5.18"]; [] for a book-only figure."""
+    m = _FIG_ID.match(fig_id)
+    if m is None:
+        return []
+    ch, nums = m.groups()
+    return [f"Figure {ch}.{n}" for n in nums.split("_")]
+
+
+def _function_name(target) -> str:
+    return target.__name__ if callable(target) else str(target).rsplit(":", 1)[-1]
+
+
+def _resolve(dotted: str):
+    mod, name = dotted.split(":")
+    return getattr(importlib.import_module(mod), name)
+
+
+def book_pages(func_name: str, book=BOOK) -> list[str]:
+    """Book pages (file stems) whose code cells call ``func_name(`` (e.g. ``F.fig2_5(``)."""
+    call = re.compile(r"(?<![A-Za-z0-9_])" + re.escape(func_name) + r"\(")
+    pages = []
+    for md in sorted(Path(book).glob("*.md")):
+        text = md.read_text()
+        cells = re.findall(r"```\{code-cell\}[^\n]*\n(.*?)```", text, re.S)
+        if any(call.search(c) for c in cells):
+            pages.append(md.stem)
+    return pages
+
+
+def producers(figures=None, tables=None) -> dict[str, list[str]]:
+    """Thesis item -> names of the registered functions that regenerate it."""
+    if figures is None:
+        from granwave_core.figures import FIGURES as figures
+    tables = TABLES if tables is None else tables
+    out: dict[str, list[str]] = {}
+    for fig_id in figures:
+        for item in figure_items(fig_id):
+            out.setdefault(item, []).append(fig_id)
+    for item, target in tables.items():
+        out.setdefault(item, []).append(_function_name(target))
+    return out
+
+
+def items(figures=None, tables=None, inventory=None, book=BOOK) -> pd.DataFrame:
+    """Every thesis figure and table with its derived status, book pages and reason.
+
+    Columns: id, chapter, caption, status, page (comma-separated page stems), made_by (the
+    registered functions), reason.
+    """
+    inv = read_inventory() if inventory is None else inventory
+    made = producers(figures, tables)
+    rows = []
+    for r in inv.itertuples(index=False):
+        funcs = made.get(r.id, []) or (made.get(r.same_as, []) if r.same_as else [])
+        pages = sorted({p for f in funcs for p in book_pages(f, book)})
+        own = f"ch{r.chapter}" if r.chapter.isdigit() else "appendices"
+        pages = sorted(pages, key=lambda p: p != own)  # the item's own chapter first
+        if funcs:
+            status = "partly regenerated" if r.status == "partly regenerated" else "regenerated"
+            reason = r.reason if status == "partly regenerated" else ""
+        elif r.status == "planned":
+            status, reason = "not yet regenerated", r.reason or "planned; no function registered"
+        elif r.status == "not reproducible":
+            status, reason = "not reproducible", r.reason
+        else:  # empty or "partly regenerated" without a registered function: an error
+            status, reason = "missing", "no registered function regenerates it"
+        rows.append({"id": r.id, "chapter": r.chapter, "caption": r.caption, "status": status,
+                     "page": ", ".join(pages), "made_by": ", ".join(funcs), "reason": reason})
+    return pd.DataFrame(rows)
+
+
+def counts(table: pd.DataFrame | None = None) -> dict[str, int]:
+    """Number of items per status (every status of :data:`STATUSES`, plus "missing" if any)."""
+    table = items() if table is None else table
+    vc = table["status"].value_counts()
+    out = {s: int(vc.get(s, 0)) for s in STATUSES}
+    if vc.get("missing", 0):
+        out["missing"] = int(vc["missing"])
+    return out
+
+
+def problems(figures=None, tables=None, inventory=None, book=BOOK) -> list[str]:
+    """Inconsistencies between the inventory and the code (empty list: all accounted for)."""
+    if figures is None:
+        from granwave_core.figures import FIGURES as figures
+    tables = TABLES if tables is None else tables
+    inv = read_inventory() if inventory is None else inventory
+    out = []
+    ids = set(inv["id"])
+    if len(ids) != len(inv):
+        out.append("duplicate inventory ids: "
+                   + ", ".join(sorted(inv["id"][inv["id"].duplicated()])))
+    bad = sorted(set(inv["status"]) - set(INVENTORY_STATUSES))
+    if bad:
+        out.append(f"inventory status must be one of {INVENTORY_STATUSES}, got {bad}")
+    for fig_id in figures:
+        its = figure_items(fig_id)
+        if not its and fig_id not in BOOK_ONLY_FIGURES:
+            out.append(f"figure id {fig_id!r} names no thesis figure and is not in "
+                       "BOOK_ONLY_FIGURES")
+        out += [f"figure id {fig_id!r} draws {i}, which is not in the inventory"
+                for i in its if i not in ids]
+    for item, target in tables.items():
+        if item not in ids:
+            out.append(f"table {item!r} of TABLES is not in the inventory")
+        try:
+            _resolve(target) if isinstance(target, str) else target
+        except (ImportError, AttributeError, ValueError) as e:
+            out.append(f"table {item!r}: cannot import {target!r} ({e})")
+    tab = items(figures, tables, inv, book)
+    for r in tab.itertuples(index=False):
+        if r.status == "missing":
+            out.append(f"{r.id}: the inventory expects it regenerated, but {r.reason}")
+        if r.status != "regenerated" and not r.reason.strip():
+            out.append(f"{r.id}: status {r.status!r} without a reason")
+        if r.status in ("regenerated", "partly regenerated") and not r.page:
+            out.append(f"{r.id}: regenerated by {r.made_by} but no book page calls it")
+    return out
