@@ -470,6 +470,8 @@ def hertz_impulse(masses, v0, t, *, dt, particles=None, source=1, form="B7",
     t = np.asarray(t, dtype=float)
     dt_out = _output_step(t)
     src = int(V.particles("source", source, n)[0])
+    if particles is not None:  # checked here so that an error names this function's argument
+        particles = V.particles("particles", particles, n) + 1
     n_sub = int(math.ceil(dt_out / dt * (1 - 1e-12)))
     dt_eff = dt_out / n_sub
     vel = np.zeros(m.shape)
