@@ -39,6 +39,8 @@ def _generator(rng) -> np.random.Generator:
     if isinstance(rng, np.random.Generator):
         return rng
     if isinstance(rng, (int, np.integer)) and not isinstance(rng, bool):
+        if int(rng) < 0:
+            raise ValueError(f"rng as an int seed must be >= 0, got {int(rng)}")
         return np.random.default_rng(int(rng))
     raise ValueError(
         f"rng must be a numpy.random.Generator or an int seed (no global RNG), got {rng!r}"
