@@ -1,0 +1,4 @@
+"""2D frictional disks (thesis Chapter 4): packings, dynamical matrix, waves, lattice model."""
+
+from granwave_core.disks.dynmat import *  # noqa: F401,F403
+from granwave_core.disks.packing import *  # noqa: F401,F403
