@@ -14,6 +14,11 @@ parts:
   - caption: Appendices
     chapters:
       - file: appendices
+        sections:
+          - file: appA
+          - file: appB
+          - file: appC
+          - file: appD
   - caption: Reference
     chapters:
       - file: errata
