@@ -132,17 +132,15 @@ def pair_energy_total(packing, u, rho, *, pairs=None):
     u = np.asarray(u, float)
     if pairs is None:
         pairs = [(i, j) for i, j, *_ in naive_contacts(packing.pos, packing.diam, packing.box)]
-    e = 0.0
-    for i, j in pairs:
-        d = packing.pos[i] - packing.pos[j]
-        d = d - packing.box * np.round(d / packing.box)
-        n = d / np.linalg.norm(d)
-        s = 0.5 * (packing.diam[i] + packing.diam[j])
-        xi = s - np.linalg.norm(d + u[i, :2] - u[j, :2])
-        e += 0.5 * xi * xi
-        uij = u[i, :2] - u[j, :2]
-        th = 0.5 * (packing.diam[i] * u[i, 2] + packing.diam[j] * u[j, 2])
-        # theta_ij x n with theta_ij = th n_z: n_z x n = (-n_y, n_x)
-        uperp = uij - (uij @ n) * n - th * np.array([-n[1], n[0]])
-        e += 0.5 * rho * (uperp @ uperp)
-    return e
+    i, j = np.array(pairs, dtype=int).T
+    d = packing.pos[i] - packing.pos[j]
+    d = d - packing.box * np.round(d / packing.box)
+    n = d / np.linalg.norm(d, axis=1)[:, None]
+    s = 0.5 * (packing.diam[i] + packing.diam[j])
+    xi = s - np.linalg.norm(d + u[i, :2] - u[j, :2], axis=1)
+    uij = u[i, :2] - u[j, :2]
+    th = 0.5 * (packing.diam[i] * u[i, 2] + packing.diam[j] * u[j, 2])
+    # theta_ij x n with theta_ij = th n_z, and n_z x n = (-n_y, n_x)
+    cross = th[:, None] * np.stack([-n[:, 1], n[:, 0]], axis=1)
+    uperp = uij - np.sum(uij * n, axis=1)[:, None] * n - cross
+    return float(np.sum(0.5 * xi * xi) + 0.5 * rho * np.sum(uperp * uperp))
