@@ -2,7 +2,8 @@
 # is installed from PyPI into $(VENV) with the exact versions in constraints.txt.
 #
 #   make book     install, execute every chapter notebook, build book/_build/html, check offline
-#   make test     install, run the full test suite, verify the committed thesis-profile data
+#   make test     install, run the full test suite, verify the committed thesis-profile data,
+#                 build the book and open every page in headless Chromium (tests/test_browser.py)
 #
 # Variables (override on the command line, e.g. `make test VENV=/tmp/v PYTEST_WORKERS=4`):
 #   VENV            virtual environment directory                       (.venv)
@@ -10,6 +11,7 @@
 #   PYTEST_WORKERS  pytest-xdist worker processes                       (2)
 #   WORKERS         worker processes for `make data`                    (2)
 #   PYTHON_BOOT     interpreter used to create the venv    (python3.11, else python3)
+#   CHROMIUM        browser driven by Playwright in the browser test    (/usr/bin/chromium)
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -23,6 +25,8 @@ PIP_VERSION := $(shell sed -n 's/^pip==//p' constraints.txt)
 EXTRAS ?= book,test,dask,dev
 PROFILE ?= thesis
 PYTEST_WORKERS ?= 2
+# Debian's chromium package (`make browser-deps` installs it); Playwright's own download is unused.
+CHROMIUM ?= /usr/bin/chromium
 PYTEST_ARGS ?=
 WORKERS ?= 2
 
@@ -39,14 +43,18 @@ PIP_FLAGS += --progress-bar off
 export TQDM_DISABLE := 1
 endif
 
-.PHONY: help install test notebooks book book-quick book-check data bench lint clean distclean
+.PHONY: help install test notebooks book book-quick book-check browser-deps browser-check data \
+	bench lint clean distclean
 
 help:
 	@echo "make book       build the book into book/_build/html (open book/_build/html/index.html)"
-	@echo "make test       run the full test suite, then verify the committed thesis data"
+	@echo "make test       run the full test suite, verify the committed thesis data, build the"
+	@echo "                book and open every page in headless Chromium"
 	@echo "make notebooks  execute only the chapter notebooks (quick profile)"
 	@echo "make book-quick build the book with GRANWAVE_PROFILE=quick"
 	@echo "make book-check check book/_build/html loads nothing from the network"
+	@echo "make browser-check open every page of book/_build/html in headless Chromium"
+	@echo "make browser-deps install Debian's chromium (apt-get) if $(CHROMIUM) is missing"
 	@echo "make data       recompute every thesis-profile dataset (slow)"
 	@echo "make bench      run benchmarks/bench_*.py"
 	@echo "make lint       ruff check"
@@ -67,10 +75,12 @@ $(STAMP): pyproject.toml constraints.txt
 	"$(PY)" -m pip install $(PIP_FLAGS) -c constraints.txt -e ".[$(EXTRAS)]"
 	touch "$@"
 
-test: $(STAMP)
+test: $(STAMP) browser-deps
 	"$(VENV)/bin/ruff" check .
-	"$(PY)" -m pytest -n $(PYTEST_WORKERS) --dist load $(PYTEST_ARGS)
+	"$(PY)" -m pytest -n $(PYTEST_WORKERS) --dist load -m "not browser" $(PYTEST_ARGS)
 	"$(PY)" -m granwave_core.cli verify
+	$(MAKE) --no-print-directory book
+	GRANWAVE_REQUIRE_BOOK=1 $(MAKE) --no-print-directory browser-check
 
 notebooks: $(STAMP)
 	"$(PY)" -m pytest -m notebooks -n $(PYTEST_WORKERS) --dist load $(PYTEST_ARGS)
@@ -85,6 +95,29 @@ book-quick:
 
 book-check: $(STAMP)
 	"$(PY)" tests/test_book_build.py book/_build/html
+
+# Every page of the built book in headless Chromium: console errors, images, MathJax, offline,
+# cell errors (tests/browser_check.py). GRANWAVE_REQUIRE_BOOK=1 makes a missing build a failure.
+browser-check: $(STAMP) browser-deps
+	GRANWAVE_CHROMIUM="$(CHROMIUM)" GRANWAVE_BOOK_HTML="$(abspath book/_build/html)" \
+	  "$(PY)" -m pytest -m browser tests/test_browser.py -p no:cacheprovider
+
+# Debian's chromium for the browser test (CI runs as root; otherwise sudo if available).
+browser-deps:
+	@if [ -x "$(CHROMIUM)" ]; then exit 0; fi; \
+	if [ "$(CHROMIUM)" != /usr/bin/chromium ]; then \
+	  echo "error: CHROMIUM=$(CHROMIUM) is not an executable" >&2; exit 1; fi; \
+	if ! command -v apt-get >/dev/null 2>&1; then \
+	  echo "error: /usr/bin/chromium is missing and apt-get is not available: install Chromium" \
+	       "and run make with CHROMIUM=/path/to/chromium" >&2; exit 1; fi; \
+	if [ "$$(id -u)" -eq 0 ]; then sudo=; \
+	elif command -v sudo >/dev/null 2>&1; then sudo=sudo; \
+	else echo "error: /usr/bin/chromium is missing; run as root or install sudo, or run" \
+	          "'apt-get install -y --no-install-recommends chromium' as root" >&2; exit 1; fi; \
+	echo "installing Debian's chromium (apt-get) for the browser test"; \
+	$$sudo apt-get update -qq; \
+	DEBIAN_FRONTEND=noninteractive $$sudo apt-get install -y -qq --no-install-recommends chromium; \
+	[ -x /usr/bin/chromium ] || { echo "error: apt-get did not install /usr/bin/chromium" >&2; exit 1; }
 
 data: $(STAMP)
 	"$(PY)" -m granwave_core.cli compute all --profile thesis --workers $(WORKERS) --recompute

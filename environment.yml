@@ -32,6 +32,7 @@ dependencies:
       - hypothesis==6.173.2
       - nbclient==0.11.0
       - PyYAML==6.0.4
+      - playwright==1.66.0
       # dask
       - dask==2026.11.0
       - distributed==2026.11.0

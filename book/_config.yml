@@ -84,6 +84,8 @@ sphinx:
   # The module of sphinx-mathjax-offline 0.0.2 is literally named "sphinx-mathjax-offline".
   extra_extensions:
     - sphinx-mathjax-offline
+    # drops the duplicate inline sphinx-thebe script (a page error in the browser otherwise)
+    - granwave_core._sphinx_html
   config:
     # Served from _build/html/_static/mathjax/ (the extension copies it there after the build).
     mathjax_path: mathjax/tex-chtml.js
@@ -98,3 +100,6 @@ sphinx:
     bibtex_reference_style: author_year
     bibtex_default_style: plain
     html_show_sourcelink: false
+    # pydata-sphinx-theme logs "Got invalid theme mode" on a first visit unless this is set
+    html_context:
+      default_mode: auto
