@@ -3,19 +3,32 @@
 ::
 
     granwave list     [--profile P]                       datasets and the state of their files
-    granwave compute  NAME ...|all [--profile P] [--workers N] [--recompute] [--no-progress]
+    granwave compute  NAME ...|all [--profile P] [--workers N | --scheduler ADDRESS]
+                      [--connect-timeout S] [--recompute] [--no-progress]
     granwave claims   [--json] [--profile P]              the thesis's claims vs our values
     granwave verify   [NAME ...] [--profile P] [--n-check K]   recompute fingerprints
     granwave figures  --out DIR [--profile P] [--only NAME ...] [--format png]
 
 Global options: ``--data-root DIR`` (else ``$GRANWAVE_DATA``), ``-v`` / ``-q``.
 The profile defaults to ``$GRANWAVE_PROFILE`` or ``thesis``.
+
+Where ``compute`` runs the blocks of an ensemble (the result is bit-identical in every case):
+
+* default: in the ``granwave`` process; ``--workers N``: N local worker processes
+  (``ProcessPoolExecutor``, forkserver; 0 = all CPUs), as before;
+* ``--scheduler tcp://host:port``: the workers of a running dask.distributed cluster;
+* ``--scheduler local:N``: a dask ``LocalCluster`` of N single-threaded worker processes, started
+  for this command and shut down after it.
+
+A scheduler that cannot be reached (or a malformed address) is a usage error (exit 2) reported
+before anything is computed or written.
 Exit codes: 0 success, 1 failure (a verify mismatch, a missing optional module), 2 usage error.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import logging
 import math
@@ -63,11 +76,21 @@ def build_parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("list", help="list datasets and the state of their files")
     profile_opt(sp)
 
-    sp = sub.add_parser("compute", help="compute (or load) datasets")
+    sp = sub.add_parser(
+        "compute", help="compute (or load) datasets",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Compute (or load, if fresh) datasets into the data directory.",
+        epilog=_COMPUTE_EPILOG)
     sp.add_argument("names", nargs="+", metavar="NAME", help="dataset names, or 'all'")
     profile_opt(sp)
-    sp.add_argument("--workers", type=int, default=1,
-                    help="worker processes (0 = all CPUs; default 1)")
+    where = sp.add_mutually_exclusive_group()
+    where.add_argument("--workers", type=int, default=None,
+                       help="local worker processes (0 = all CPUs; default 1: this process)")
+    where.add_argument("--scheduler", metavar="ADDRESS", default=None,
+                       help="run the blocks on dask: 'tcp://host:port' of a running "
+                            "scheduler, or 'local:N' for a LocalCluster of N processes")
+    sp.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
+                    help="seconds to wait for the dask scheduler (default 10)")
     sp.add_argument("--recompute", action="store_true", help="recompute even if fresh")
     sp.add_argument("--no-progress", action="store_true", help="no progress bars")
 
@@ -86,6 +109,21 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--only", nargs="+", metavar="NAME", default=None, help="figure names")
     sp.add_argument("--format", default="png", help="file format (png, pdf, svg; png)")
     return p
+
+
+_COMPUTE_EPILOG = """\
+where the blocks run (the result is bit-identical in every case):
+  (default)                    in this process
+  --workers N                  N local worker processes (0 = all CPUs)
+  --scheduler tcp://HOST:PORT  the workers of a running dask.distributed cluster
+                               (started with `dask scheduler` and `dask worker tcp://HOST:PORT`)
+  --scheduler local:N          a dask LocalCluster of N single-threaded worker processes,
+                               started for this command
+
+Each realization has its own random stream and blocks are reduced in a fixed order, so the
+number and kind of workers do not change a single bit of the stored data. An unreachable or
+malformed scheduler address is a usage error (exit 2), reported before anything is written.
+"""
 
 
 def _setup_logging(verbosity: int) -> None:
@@ -132,7 +170,7 @@ def _cmd_compute(args) -> int:
     from granwave_core import datasets
 
     profile = args.profile or _profile_default()
-    workers = args.workers
+    workers = 1 if args.workers is None else args.workers
     if workers < 0:
         raise _UsageError(f"--workers must be >= 0, got {workers}")
     if workers == 0:
@@ -148,13 +186,33 @@ def _cmd_compute(args) -> int:
                 datasets.get_spec(n).params(profile)
             except ValueError as exc:
                 raise _UsageError(str(exc)) from None
-    for n in names:
-        _, action, reason = datasets._get(n, profile, workers=workers, recompute=args.recompute,
-                                          progress=not args.no_progress, root=args.data_root)
-        path = datasets.data_path(n, profile, args.data_root)
-        why = "" if action == "loaded" else f" ({reason})"
-        print(f"{n}: {action} {path}{why}")
+    with contextlib.ExitStack() as stack:
+        scheduler = _scheduler(args, stack)
+        for n in names:
+            _, action, reason = datasets._get(n, profile, workers=workers,
+                                              recompute=args.recompute,
+                                              progress=not args.no_progress,
+                                              root=args.data_root, scheduler=scheduler)
+            path = datasets.data_path(n, profile, args.data_root)
+            why = "" if action == "loaded" else f" ({reason})"
+            print(f"{n}: {action} {path}{why}")
     return EXIT_OK
+
+
+def _scheduler(args, stack: contextlib.ExitStack):
+    """The dask client of ``--scheduler``, closed by ``stack`` (None without the option);
+    a malformed or unreachable address is a usage error, raised before anything is computed."""
+    if args.scheduler is None:
+        return None
+    from granwave_core.ensemble import dask_client
+
+    try:
+        client = stack.enter_context(dask_client(args.scheduler, timeout=args.connect_timeout))
+    except ValueError as exc:
+        raise _UsageError(f"--scheduler: {exc}") from None
+    log.info("running blocks on the dask scheduler %s (%d workers)", client.scheduler.address,
+             len(client.scheduler_info().get("workers", {})))
+    return client
 
 
 def _fmt(x) -> str:

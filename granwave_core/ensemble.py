@@ -28,11 +28,17 @@ Checkpoints: with ``checkpoint_dir`` each finished block is written atomically (
 the function and its keyword arguments. A restarted run loads the blocks whose range and
 signature match and computes only the others; a ``KeyboardInterrupt`` leaves the finished
 blocks intact and no partial file behind.
+
+Scale-out: :func:`use_scheduler` sets the scheduler of every :func:`run_blocks` call in its body
+that does not name one (so a dataset builder needs no scheduler argument), and
+:func:`dask_client` connects to a running dask scheduler (``"tcp://host:port"``) or starts a
+local dask cluster (``"local:N"``) for the duration of a ``with`` block.
 """
 
 from __future__ import annotations
 
 import contextlib
+import contextvars
 import ctypes
 import functools
 import hashlib
@@ -40,6 +46,7 @@ import logging
 import numbers
 import os
 import pickle
+import re
 import signal
 import sys
 import uuid
@@ -48,7 +55,8 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["realization_rng", "block_ranges", "run_blocks", "blas_single_thread"]
+__all__ = ["realization_rng", "block_ranges", "run_blocks", "blas_single_thread",
+           "use_scheduler", "dask_client"]
 
 log = logging.getLogger("granwave")
 
@@ -207,6 +215,15 @@ def _call_block(func: Callable, realizations: range, kwargs: dict) -> dict:
             f"block function {_func_name(func)} must return a dict of arrays, "
             f"got {type(res).__name__}")
     return {k: np.asarray(v) for k, v in res.items()}
+
+
+def _call_block_dask(func: Callable, realizations: range, kwargs: dict) -> dict:
+    """:func:`_call_block` on a dask worker: numba single-threaded as in our worker processes
+    (dask workers are not started by :func:`_worker_init`)."""
+    if "numba" in sys.modules:
+        with contextlib.suppress(Exception):
+            sys.modules["numba"].set_num_threads(1)
+    return _call_block(func, realizations, kwargs)
 
 
 def _check_block_result(res: dict, blk: range, func: Callable) -> None:
@@ -386,7 +403,7 @@ def _run_dask(func, todo, kwargs, scheduler, on_done) -> None:
     tag = uuid.uuid4().hex[:12]
     futures = []
     try:
-        futures = [client.submit(_call_block, func, blk, kwargs, pure=False,
+        futures = [client.submit(_call_block_dask, func, blk, kwargs, pure=False,
                                  key=f"granwave-block-{tag}-{i:05d}") for i, blk in todo]
         index = {f.key: i for f, (i, _) in zip(futures, todo)}
         for fut in distributed.as_completed(futures):
@@ -398,6 +415,118 @@ def _run_dask(func, todo, kwargs, scheduler, on_done) -> None:
     finally:
         if own:
             client.close()
+
+
+#: Scheduler used by :func:`run_blocks` calls that do not name one (see :func:`use_scheduler`).
+_DEFAULT_SCHEDULER: contextvars.ContextVar = contextvars.ContextVar("granwave_scheduler",
+                                                                    default=None)
+
+
+@contextlib.contextmanager
+def use_scheduler(scheduler):
+    """Context manager: :func:`run_blocks` calls in the body without a ``scheduler`` use this one.
+
+    Parameters
+    ----------
+    scheduler : None, "serial", "processes", "dask", str or distributed.Client
+        As the ``scheduler`` argument of :func:`run_blocks`; None leaves the default (serial,
+        or ``workers`` processes) in force.
+
+    This is how :func:`granwave_core.datasets.get` hands a dask cluster to a dataset builder
+    without changing the builder: the builder's ``run_blocks`` call picks it up. Results are
+    bit-identical whatever the scheduler (fixed blocks, per-realization streams).
+    """
+    if scheduler is not None:
+        _resolve_scheduler(scheduler, 1)  # ValueError now, not inside the builder
+    token = _DEFAULT_SCHEDULER.set(scheduler)
+    try:
+        yield scheduler
+    finally:
+        _DEFAULT_SCHEDULER.reset(token)
+
+
+_LOCAL_RE = re.compile(r"^local:(\d+)$")
+
+
+def _parse_address(address) -> tuple[str, int | None]:
+    """("local", N) for ``"local:N"``, ("remote", None) for ``"proto://host:port"``."""
+    if not isinstance(address, str):
+        raise ValueError(f"scheduler address must be a str ('tcp://host:port' or 'local:N'), "
+                         f"got {address!r}")
+    m = _LOCAL_RE.match(address)
+    if m:
+        n = int(m.group(1))
+        if n < 1:
+            raise ValueError(f"scheduler 'local:N' needs N >= 1 worker processes, got {address!r}")
+        return "local", n
+    if address.startswith("local"):
+        raise ValueError(f"scheduler 'local:N' needs an integer N >= 1, got {address!r}")
+    proto, sep, rest = address.partition("://")
+    if not sep or not proto or not rest or not re.match(r"^[A-Za-z][A-Za-z0-9+.-]*$", proto):
+        raise ValueError(f"scheduler address must be 'tcp://host:port' or 'local:N', "
+                         f"got {address!r}")
+    return "remote", None
+
+
+@contextlib.contextmanager
+def dask_client(address: str, *, timeout: float = 10.0):
+    """A ``distributed.Client`` for the body of a ``with`` block, closed (and its cluster shut
+    down) on exit.
+
+    Parameters
+    ----------
+    address : str
+        ``"tcp://host:port"`` (any dask protocol ``proto://...``): connect to a running
+        scheduler (``dask scheduler``, with workers started by ``dask worker tcp://...``).
+        ``"local:N"``: start a ``distributed.LocalCluster`` of ``N`` worker processes with one
+        thread each (and ``OMP/OPENBLAS/MKL/NUMBA_NUM_THREADS=1``), dashboard on a free port.
+    timeout : float
+        Seconds to wait for the connection (> 0).
+
+    Yields
+    ------
+    distributed.Client
+
+    Raises
+    ------
+    ValueError
+        A malformed address, ``distributed`` not installed, or no scheduler reachable at
+        ``address`` within ``timeout`` (the message names the address).
+    """
+    kind, n = _parse_address(address)
+    if isinstance(timeout, bool) or not isinstance(timeout, numbers.Real) \
+            or not timeout > 0 or not np.isfinite(timeout):
+        raise ValueError(f"timeout must be a finite number > 0, got {timeout!r}")
+    try:
+        import distributed
+    except ImportError as exc:  # pragma: no cover
+        raise ValueError(f"scheduler {address!r} needs the 'distributed' package "
+                         "(pip install granwave_core[dask])") from exc
+    cluster = client = None
+    try:
+        if kind == "local":
+            cluster = distributed.LocalCluster(
+                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
+                env={v: "1" for v in _THREAD_ENV})
+            client = distributed.Client(cluster, timeout=timeout)
+            client.wait_for_workers(n, timeout=max(timeout, 60.0))  # all N, not the first
+        else:
+            client = distributed.Client(address, timeout=timeout)
+    except (OSError, TimeoutError) as exc:
+        for obj in (client, cluster):
+            if obj is not None:
+                with contextlib.suppress(Exception):
+                    obj.close()
+        raise ValueError(f"cannot connect to the dask scheduler at {address!r} within "
+                         f"{timeout:g} s ({type(exc).__name__}: {exc})") from None
+    try:
+        yield client
+    finally:
+        with contextlib.suppress(Exception):
+            client.close()
+        if cluster is not None:
+            with contextlib.suppress(Exception):
+                cluster.close()
 
 
 def _resolve_scheduler(scheduler, workers: int):
@@ -448,7 +577,8 @@ def run_blocks(func: Callable[..., Mapping], n_realizations: int, *, block_size:
         Where blocks run: None -> "serial" if ``workers == 1`` else "processes" (a
         ``ProcessPoolExecutor`` with ``workers`` forkserver processes); "dask" -> the current
         ``distributed`` client; another string -> the address of a dask scheduler; a
-        ``distributed.Client``. All give bit-identical results.
+        ``distributed.Client``. All give bit-identical results. None inside a
+        :func:`use_scheduler` block: that block's scheduler.
     **kwargs
         Passed to every call of ``func``.
 
@@ -476,6 +606,8 @@ def run_blocks(func: Callable[..., Mapping], n_realizations: int, *, block_size:
     workers = int(workers)
     if not callable(func):
         raise ValueError(f"func must be callable, got {func!r}")
+    if scheduler is None:
+        scheduler = _DEFAULT_SCHEDULER.get()
     mode = _resolve_scheduler(scheduler, workers)
 
     ckpt = Path(checkpoint_dir) if checkpoint_dir is not None else None

@@ -21,6 +21,14 @@ written atomically (:func:`granwave_core.store.atomic_write_netcdf`) and the che
 removed afterwards. The returned Dataset is always the one read back from the file, so a fresh
 computation and a cached load give identical objects.
 
+``get(..., scheduler=...)`` runs the builder's blocks on a dask cluster (a ``distributed.Client``
+or an address, see :func:`granwave_core.ensemble.use_scheduler`); the result is bit-identical to
+a serial build.
+
+Besides the chapter modules, the modules named in ``$GRANWAVE_PLUGINS`` (comma-separated,
+importable) are imported by :func:`_load_all`, so that extra specs (tests, experiments) are
+registered in a ``granwave`` subprocess too.
+
 The data root is ``$GRANWAVE_DATA`` if set, else ``<repository>/data`` (the directory holding
 ``granwave_core`` when it has a ``pyproject.toml`` or ``.git``), else ``./data``.
 """
@@ -114,6 +122,11 @@ class DatasetSpec:
         ``realization``.
     figures : tuple of str
         Thesis figures and tables fed by the dataset, e.g. ``("Fig 2.5", "Table 2.4")``.
+    committed : bool
+        Whether the thesis-profile file is committed to the repository (default True). A spec
+        with ``committed=False`` is skipped by :func:`verify_all` when its thesis file is
+        missing instead of failing; ``tests/test_resume.py`` checks that every other spec with
+        a thesis profile has its file in git.
     """
 
     name: str
@@ -124,6 +137,7 @@ class DatasetSpec:
     build: Callable[..., xr.Dataset]
     fingerprint: Callable | None = None
     figures: tuple = ()
+    committed: bool = True
 
     def params(self, profile: str) -> dict:
         """Parameters of ``profile`` (ValueError naming the available profiles)."""
@@ -161,6 +175,9 @@ def _load_all() -> None:
     """Import the chapter modules (they register their specs); absent chapters are skipped."""
     for mod in chapter_modules(__name__):
         importlib.import_module(f"{__name__}.{mod}")
+    for mod in os.environ.get("GRANWAVE_PLUGINS", "").split(","):
+        if mod.strip():
+            importlib.import_module(mod.strip())
 
 
 def _same_source(a: DatasetSpec, b: DatasetSpec) -> bool:
@@ -191,6 +208,8 @@ def _validate_spec(spec: DatasetSpec) -> None:
         raise ValueError(f"spec.build must be callable, got {spec.build!r}")
     if spec.fingerprint is not None and not callable(spec.fingerprint):
         raise ValueError(f"spec.fingerprint must be callable or None, got {spec.fingerprint!r}")
+    if not isinstance(spec.committed, bool):
+        raise ValueError(f"spec.committed must be a bool, got {spec.committed!r}")
 
 
 def profiles(quick: dict, thesis: dict, **common) -> dict:
@@ -330,12 +349,16 @@ def _fp_name(key: str) -> str:
     return key if key.startswith("fp_") else f"fp_{key}"
 
 
-def _build(spec: DatasetSpec, profile: str, path: Path, *, workers, progress, root) -> None:
+def _build(spec: DatasetSpec, profile: str, path: Path, *, workers, progress, root,
+           scheduler=None) -> None:
+    from granwave_core.ensemble import use_scheduler
+
     params = spec.params(profile)
     ckpt = checkpoint_path(spec.name, profile, root)
     # the builder gets a copy: whatever it does to it cannot change the spec or the key
-    ds = spec.build(copy.deepcopy(params), workers=workers, checkpoint_dir=ckpt,
-                    progress=progress)
+    with use_scheduler(scheduler):  # the builder's run_blocks calls run there
+        ds = spec.build(copy.deepcopy(params), workers=workers, checkpoint_dir=ckpt,
+                        progress=progress)
     if not isinstance(ds, xr.Dataset):
         raise ValueError(f"builder of {spec.name!r} must return an xarray.Dataset, "
                          f"got {type(ds).__name__}")
@@ -350,7 +373,7 @@ def _build(spec: DatasetSpec, profile: str, path: Path, *, workers, progress, ro
 
 
 def get(name: str, profile: str | None = "thesis", *, workers: int = 1, recompute: bool = False,
-        progress: bool = True, root=None) -> xr.Dataset:
+        progress: bool = True, root=None, scheduler=None) -> xr.Dataset:
     """The dataset ``name`` at ``profile``: loaded if fresh, else (re)computed and stored.
 
     Parameters
@@ -368,6 +391,12 @@ def get(name: str, profile: str | None = "thesis", *, workers: int = 1, recomput
         Progress bar during a computation.
     root : path, optional
         Data root (default :func:`data_root`).
+    scheduler : None, "serial", "processes", str or distributed.Client
+        Where the blocks of a computation run (see :func:`granwave_core.ensemble.run_blocks`):
+        None -> in this process or ``workers`` local processes; a ``distributed.Client`` or a
+        scheduler address ``"tcp://host:port"`` -> that dask cluster. The result does not
+        depend on it. (``granwave compute --scheduler`` also accepts ``"local:N"``, see
+        :func:`granwave_core.ensemble.dask_client`.)
 
     Returns
     -------
@@ -375,10 +404,11 @@ def get(name: str, profile: str | None = "thesis", *, workers: int = 1, recomput
         In memory, read back from the file, with provenance attributes.
     """
     return _get(name, profile, workers=workers, recompute=recompute, progress=progress,
-                root=root)[0]
+                root=root, scheduler=scheduler)[0]
 
 
-def _get(name, profile="thesis", *, workers=1, recompute=False, progress=True, root=None):
+def _get(name, profile="thesis", *, workers=1, recompute=False, progress=True, root=None,
+         scheduler=None):
     """:func:`get` returning ``(dataset, action, reason)``; action "loaded" or "computed"."""
     profile = _profile(profile)
     spec = get_spec(name)
@@ -405,7 +435,8 @@ def _get(name, profile="thesis", *, workers=1, recompute=False, progress=True, r
             log.info("%s [%s]: computing, %s", name, profile, reason)
     if state == "forced":
         log.info("%s [%s]: recomputing (%s)", name, profile, reason)
-    _build(spec, profile, path, workers=workers, progress=progress, root=root)
+    _build(spec, profile, path, workers=workers, progress=progress, root=root,
+           scheduler=scheduler)
     return open_checked(path), "computed", reason
 
 
@@ -500,9 +531,9 @@ def verify_all(profile: str | None = "thesis", n_check: int = 3, *, names=None,
                root=None) -> list[VerifyResult]:
     """:func:`verify` every registered spec (or ``names``).
 
-    A missing file is a failure for the thesis profile (its files are committed) and skipped
-    otherwise; specs without a fingerprint are checked for integrity and freshness only; specs
-    without ``profile`` are skipped.
+    A missing file is a failure for the thesis profile (its files are committed) unless the spec
+    says ``committed=False``, and skipped otherwise; specs without a fingerprint are checked
+    for integrity and freshness only; specs without ``profile`` are skipped.
     """
     profile = _profile(profile)
     out = []
@@ -515,10 +546,11 @@ def verify_all(profile: str | None = "thesis", n_check: int = 3, *, names=None,
             continue
         path = data_path(spec.name, profile, root)
         if not path.exists():
-            if profile == "thesis":
+            if profile == "thesis" and spec.committed:
                 out.append(VerifyResult(False, f"missing: {path}", {"path": str(path)}, **base))
             else:
-                out.append(VerifyResult(True, f"skipped: not computed ({path})",
+                why = "not committed" if profile == "thesis" else "not computed"
+                out.append(VerifyResult(True, f"skipped: {why} ({path})",
                                         {"path": str(path)}, skipped=True, **base))
             continue
         try:
