@@ -155,3 +155,12 @@ def test_bad_input(pk):
     with pytest.raises(ValueError, match=r"pos must have shape \(32, 2\), got \(32, 3\)"):
         Packing(pos=np.zeros((32, 3)), diam=pk.diam, box=pk.box, phi=0.9, seed=0,
                 pressure=0.0, z_mean=4.0, rattlers=pk.rattlers, residual=0.0, n_iter=0)
+
+
+def test_unjammed_packing_refused():
+    p = make_packing(32, phi=0.5, seed=0)          # below jamming: no contacts at all
+    assert p.rattlers.all() and np.isnan(p.z_mean) and p.pressure == 0.0
+    with pytest.raises(ValueError, match="must have >= 2 non-rattler disks, got 0"):
+        dynamical_matrix(p, 0.1)
+    dm = dynamical_matrix(p, 0.1, remove_rattlers=False)
+    assert dm.D.nnz == 0 and dm.n_zero is None

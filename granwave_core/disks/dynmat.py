@@ -27,6 +27,14 @@ theta block** (with the thesis's energy; a model in which the contact point, not
 line, carried the normal force would differ). ``prestress=False`` drops it, giving the
 "unstressed" normal springs :math:`k_n n n^T`.
 
+The thesis does not say which it uses. At phi = 0.9 the pressure is ~0.03 k_n, so the term is a
+~3 % correction and the data cannot tell the two apart: for three N = 2048 packings (seeds 0-2,
+rho = 0, no rotations, ``benchmarks/bench_ch4_packing.py --prestress-study``) the frictionless
+vDOS has its highest peak (bins of 0.05/t0) at omega t0 = 2.175 with and without the term, a
+broad maximum over 2.1-2.3 (thesis: near 2.3), and its cutoff at omega t0 = 2.41 (with) and 2.42
+(without); only the lowest modes move (lowest omega 0.033 with, 0.059 without). The default is
+the exact Hessian (``prestress=True``), which is what Eq 4.2 literally asks for.
+
 Units: k_n = m = d0 = 1, so ``rho = k_t/k_n`` is the only parameter and eigenvalues of
 :math:`A = M^{-1/2} D M^{-1/2}` are :math:`(\\omega t_0)^2`.
 """
@@ -151,6 +159,10 @@ def dynamical_matrix(packing, rho, *, prestress=True, remove_rattlers=True, rota
         i, j, nij, r, xi = i[live], j[live], nij[live], r[live], xi[live]
     else:
         keep = np.arange(n)
+    if keep.size < 2:
+        raise ValueError(
+            f"packing must have >= 2 non-rattler disks, got {keep.size} (phi = {packing.phi} "
+            "below jamming?); use remove_rattlers=False to keep them")
     local = np.full(n, -1, np.int64)
     local[keep] = np.arange(keep.size)
     li, lj = local[i], local[j]

@@ -227,6 +227,14 @@ def _pair_list(pos, diam, box, skin):
     return i[order].astype(np.int64), j[order].astype(np.int64)
 
 
+def _spatial_order(pos, box, cell=2.0):
+    """Permutation sorting disks by cell rows (boustrophedon), for cache locality."""
+    nc = max(int(box // cell), 1)
+    c = np.minimum((pos / box * nc).astype(np.int64), nc - 1)
+    cx = np.where(c[:, 1] % 2 == 0, c[:, 0], nc - 1 - c[:, 0])
+    return np.lexsort((pos[:, 0], cx, c[:, 1]))
+
+
 def _check_config(pos, diam, box):
     diam = V.positive_array("diam", diam)
     pos = V.finite_array("pos", pos, ndim=2)
@@ -416,7 +424,12 @@ def fire_minimize(pos, diam, box, *, tol=1e-6, max_iter=200_000, skin=0.3, progr
         raise ValueError(
             f"box must be >= 2 (max(diam) + skin) = {2 * (diam.max() + skin):.4g} so that the "
             f"minimum image is unique within the neighbour-list cutoff, got {box:.4g}")
-    pos = _wrap(pos, box)
+    # work in a spatial (cell) order for memory locality; undone on return
+    order = _spatial_order(_wrap(pos, box), box)
+    inv = np.empty_like(order)
+    inv[order] = np.arange(order.size)
+    pos = _wrap(pos, box)[order]
+    diam = diam[order]
     vel = np.zeros_like(pos)
     acc = np.zeros_like(pos)
     anew = np.zeros_like(pos)
@@ -452,6 +465,7 @@ def fire_minimize(pos, diam, box, *, tol=1e-6, max_iter=200_000, skin=0.3, progr
     finally:
         if bar is not None:
             bar.close()
+    pos, vel, acc = pos[inv], vel[inv], acc[inv]
     return FireState(pos=pos, vel=vel, acc=acc, dt=float(scal[0]), alpha=float(scal[1]),
                      n_pos=int(ints[1]), n_iter=int(ints[0]),
                      converged=status == _STATUS_CONVERGED, n_rebuild=n_rebuild)
