@@ -84,6 +84,9 @@ def test_b7_b8_and_the_linearized_spring():
     np.testing.assert_allclose(fd, linearized_stiffness(kappa), rtol=1e-8)
     eq36 = np.sqrt(2 / (bi + bj)) * (bi * bj) ** (1 / 6)
     assert np.max(np.abs(eq36 / b7 - 1)) > 0.05                       # the E4 discrepancy
+    eq212 = np.sqrt(2 / (bi ** (1 / 3) + bj ** (1 / 3)) * (bi * bj) ** (1 / 6))  # as typeset
+    assert np.max(np.abs(eq212 / b7 - 1)) > 0.01
+    assert np.sqrt(2 / (2 * 8.0 ** (1 / 3)) * 64.0 ** (1 / 6)) == pytest.approx(1.0)
 
 
 @pytest.mark.parametrize("bb", [0.125, 0.5, 2.0, 8.0])
