@@ -185,3 +185,79 @@ def test_python_dash_m_entry_point():
 def test_spec_dataclass_is_frozen():
     with pytest.raises(dataclasses.FrozenInstanceError):
         SPEC.name = "x"
+
+
+# ------------------------------------------------------------------------------------------
+# --scheduler (the dask path itself is tested in test_scaleout.py)
+
+
+@pytest.mark.parametrize("address, message", [
+    ("tcp://127.0.0.1:9", "cannot connect to the dask scheduler at 'tcp://127.0.0.1:9'"),
+    ("nonsense", "must be 'tcp://host:port' or 'local:N', got 'nonsense'"),
+    ("local:0", "got 'local:0'"),
+])
+def test_compute_bad_scheduler_exit_2_and_no_file(root, capsys, address, message):
+    pytest.importorskip("distributed")
+    path = data_path("toy_cli", "thesis", root)
+    code, out, err = run(capsys, "compute", "toy_cli", "--scheduler", address,
+                         "--connect-timeout", "0.5", "--no-progress")
+    assert code == 2 and message in err and "granwave compute: error: --scheduler" in err
+    assert not path.exists() and not [p for p in root.rglob("*") if p.is_file()]
+    # an existing file is left alone by a failed --recompute
+    assert run(capsys, "compute", "toy_cli", "--no-progress")[0] == 0
+    before = path.read_bytes()
+    code, _, _ = run(capsys, "compute", "toy_cli", "--recompute", "--scheduler", address,
+                     "--connect-timeout", "0.5", "--no-progress")
+    assert code == 2 and path.read_bytes() == before
+
+
+def test_compute_workers_and_scheduler_are_exclusive(root, capsys):
+    code, _, err = run(capsys, "compute", "toy_cli", "--workers", "2", "--scheduler", "local:2")
+    assert code == 2 and "not allowed with" in err
+
+
+def test_compute_help_documents_the_engines(capsys):
+    code, out, _ = run(capsys, "compute", "--help")
+    assert code == 0
+    for text in ("--scheduler", "tcp://HOST:PORT", "local:N", "dask worker", "--workers N",
+                 "bit-identical"):
+        assert text in out, text
+
+
+# ------------------------------------------------------------------------------------------
+# corrupted files through `granwave compute`
+
+
+def _flip_chunk(path, var):
+    import h5py
+
+    with h5py.File(path) as f:
+        info = f[var].id.get_chunk_info(0)
+    with open(path, "r+b") as fh:
+        fh.seek(info.byte_offset + info.size // 2)
+        b = fh.read(2)
+        fh.seek(info.byte_offset + info.size // 2)
+        fh.write(bytes(x ^ 0xFF for x in b))
+
+
+@pytest.mark.parametrize("damage", ["flip", "truncate"])
+def test_compute_moves_a_corrupt_file_aside_and_recomputes(root, capsys, damage):
+    assert run(capsys, "compute", "toy_cli", "--no-progress")[0] == 0
+    path = data_path("toy_cli", "thesis", root)
+    good = open_checked(path)
+    if damage == "flip":
+        _flip_chunk(path, "fp_x")
+    else:
+        path.write_bytes(path.read_bytes()[:-200])
+    damaged = path.read_bytes()
+    code, out, err = run(capsys, "list")
+    assert _row(out, "toy_cli")[-1] == "corrupt"
+    code, out, err = run(capsys, "compute", "toy_cli", "--no-progress")
+    assert code == 0 and "toy_cli: computed" in out and "corrupt" in err
+    aside = list(path.parent.glob("toy_cli.nc.corrupt-*"))
+    assert len(aside) == 1 and aside[0].read_bytes() == damaged
+    again = open_checked(path)
+    assert again.attrs["granwave_sha256"] == good.attrs["granwave_sha256"]
+    assert again.drop_attrs().identical(good.drop_attrs())
+    code, out, _ = run(capsys, "verify", "toy_cli")
+    assert code == 0 and _row(out, "toy_cli")[1] == "ok"
