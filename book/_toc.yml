@@ -23,4 +23,5 @@ parts:
     chapters:
       - file: errata
       - file: scorecard
+      - file: performance
       - file: references

@@ -1,0 +1,147 @@
+"""Read the committed benchmark results (benchmarks/results/*.json) for the performance page.
+
+Nothing here runs a benchmark: ``make bench`` (benchmarks/bench_*.py) writes the JSON files and
+book/performance.md only reads them. A missing file is reported as not yet measured (None).
+"""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import os
+from pathlib import Path
+
+__all__ = ["KERNEL_BENCHMARKS", "BASELINES", "results_dir", "load", "kernel_rows",
+           "dataset_file_times"]
+
+# benchmark file stem -> what it measures (the page lists every one, measured or not)
+KERNEL_BENCHMARKS = {
+    "bench_ch2": "Chapter 2 ensemble impulse response (eigen solution + synthesis)",
+    "bench_ch3": "Chapter 3 energy evolution of one chain",
+    "bench_hertz": "Hertz-chain velocity-Verlet kernel (Chapters 2, 3, 5)",
+    "bench_ch4_packing": "Chapter 4 frictional disk packing",
+    "bench_ch4_spectral": "Chapter 4 disk-packing spectra",
+}
+# baselines whose result file does not describe them (see each script's docstring)
+BASELINES = {
+    "bench_ch2": "dense numpy.linalg.eig of -M^-1 K, synthesis of every particle",
+    "bench_ch3": "synthesis of u, v at every particle and sample (O(N^2 T))",
+}
+
+
+def results_dir(root: str | os.PathLike | None = None) -> Path:
+    """``benchmarks/results`` of the repository (or under ``root``)."""
+    base = Path(root) if root is not None else Path(__file__).resolve().parent.parent
+    return base / "benchmarks" / "results"
+
+
+def load(name: str, root: str | os.PathLike | None = None) -> dict | None:
+    """The parsed ``benchmarks/results/<name>.json``, or None if it does not exist yet."""
+    path = results_dir(root) / f"{name}.json"
+    if not path.is_file():
+        return None
+    return json.loads(path.read_text())
+
+
+def _seconds_key(res: dict, words: tuple[str, ...]) -> str | None:
+    for key, value in res.items():
+        k = key.lower()
+        if ("second" in k and any(w in k for w in words)
+                and isinstance(value, (int, float))):
+            return key
+    return None
+
+
+def _seconds(res: dict, words: tuple[str, ...]) -> float | None:
+    key = _seconds_key(res, words)
+    return None if key is None else float(res[key])
+
+
+def kernel_rows(name: str, res: dict | None) -> list[dict]:
+    """Rows ``{benchmark, kernel, baseline, ours_s, baseline_s, ratio}`` of one result file.
+
+    ``ratio`` is baseline time / our time as measured in the same run (for rates, our rate /
+    the baseline's rate). A missing file gives one row marked "not yet measured".
+    """
+    what = KERNEL_BENCHMARKS.get(name, name)
+    if res is None:
+        return [{"benchmark": name, "kernel": what, "baseline": "not yet measured",
+                 "ours_s": None, "baseline_s": None, "ratio": None}]
+    if name == "bench_hertz":
+        results = res["results"]
+        best = max((k for k in results if k.startswith("numba")),
+                   key=lambda k: results[k]["rate"])
+        return [{"benchmark": name, "kernel": f"{best} ({res['R']} chains x N = {res['N']})",
+                 "baseline": base, "ours_s": None, "baseline_s": None,
+                 "ratio": float(ratio), "note": "ratio of particle-steps per second"}
+                for base, ratio in res.get("speedup_vs", {}).items()]
+    if isinstance(res.get("results"), dict):  # sections of runs, e.g. bench_ch4_packing
+        rows = []
+        for section, runs in res["results"].items():
+            for run in runs if isinstance(runs, list) else [runs]:
+                if not isinstance(run, dict):
+                    continue
+                size = ", ".join(f"{k} = {run[k]}" for k in ("n", "N", "R") if k in run)
+                row = _flat_row(name, f"{section} ({size})" if size else section, run)
+                row["baseline"] = row["baseline"] if row["baseline_s"] else "(timing only)"
+                rows.append(row)
+        if rows:
+            return rows
+    return [_flat_row(name, res.get("benchmark", what), res)]
+
+
+_BASELINE_WORDS = ("baseline", "direct", "naive", "reference", "dense", "scipy", "numpy")
+
+
+def _flat_row(name: str, kernel: str, res: dict) -> dict:
+    base = _seconds(res, _BASELINE_WORDS)
+    ours = _seconds(res, ("ours",))
+    if ours is None:  # the one seconds entry that is not a baseline
+        ours = next((float(v) for k, v in res.items() if "second" in k.lower()
+                     and not any(w in k.lower() for w in _BASELINE_WORDS)
+                     and isinstance(v, (int, float))), None)
+    ratio = next((float(v) for k, v in res.items()
+                  if any(w in k.lower() for w in ("speedup", "ratio"))
+                  and isinstance(v, (int, float))), None)
+    if ratio is None and ours and base:
+        ratio = base / ours
+    key = _seconds_key(res, _BASELINE_WORDS)
+    label = (key or "").lower().replace("seconds", "").strip("_").replace("_", " ")
+    if name in BASELINES:
+        label = BASELINES[name]
+    elif label in ("", "baseline"):
+        label = f"see benchmarks/{name}.py"
+    return {"benchmark": name, "kernel": kernel, "baseline": res.get("baseline", label),
+            "ours_s": ours, "baseline_s": base, "ratio": ratio}
+
+
+def dataset_file_times(profile: str = "thesis", data_root: str | os.PathLike | None = None,
+                       max_gap_s: float = 1200.0) -> list[dict]:
+    """Per-dataset compute-time estimates from the ``created`` stamps of the committed files.
+
+    Datasets of one chapter are computed one after the other by ``granwave compute``, so the
+    time between a file's ``created`` stamp and the previous file's of the same chapter
+    estimates that dataset's compute time. The first file of a chapter (and one more than
+    ``max_gap_s`` after the previous, i.e. from another run) has no estimate (``seconds`` None).
+    Exact, per-dataset times are written by benchmarks/bench_data.py (bench_data.json).
+    """
+    import xarray as xr
+
+    from granwave_core import datasets
+
+    base = datasets.data_root(data_root) / profile
+    rows = []
+    for path in sorted(base.glob("*/*.nc")):
+        with xr.open_dataset(path, engine="h5netcdf") as ds:
+            created = ds.attrs.get("created")
+        if created:
+            rows.append({"chapter": path.parent.name, "dataset": path.stem,
+                         "created": _dt.datetime.fromisoformat(created)})
+    rows.sort(key=lambda r: (r["chapter"], r["created"]))
+    previous: dict[str, _dt.datetime] = {}
+    for row in rows:
+        before = previous.get(row["chapter"])
+        gap = (row["created"] - before).total_seconds() if before else None
+        row["seconds"] = gap if gap is not None and gap <= max_gap_s else None
+        previous[row["chapter"]] = row["created"]
+    return rows

@@ -1,0 +1,68 @@
+"""granwave_core.benchmarks reads the committed benchmark JSON files for book/performance.md."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from granwave_core import benchmarks as gb
+
+
+def test_missing_file_is_not_yet_measured(tmp_path):
+    assert gb.load("bench_ch4_spectral", root=tmp_path) is None
+    (row,) = gb.kernel_rows("bench_ch4_spectral", None)
+    assert row["baseline"] == "not yet measured" and row["ratio"] is None
+
+
+def test_load_reads_results_dir(tmp_path):
+    (tmp_path / "benchmarks" / "results").mkdir(parents=True)
+    (tmp_path / "benchmarks" / "results" / "bench_x.json").write_text(json.dumps({"a": 1}))
+    assert gb.load("bench_x", root=tmp_path) == {"a": 1}
+
+
+def test_flat_result_ratio_is_baseline_over_ours():
+    (row,) = gb.kernel_rows("bench_y", {"benchmark": "y", "seconds_ours": 0.5,
+                                        "seconds_direct": 2.0})
+    assert row["ours_s"] == 0.5 and row["baseline_s"] == 2.0
+    assert row["ratio"] == pytest.approx(4.0)
+    assert row["baseline"] == "direct"
+
+
+def test_recorded_speedup_wins_over_recomputed_ratio():
+    (row,) = gb.kernel_rows("bench_ch2", {"benchmark": "ch2", "ours_seconds": 1.0,
+                                          "baseline_seconds": 3.0, "speedup": 2.9})
+    assert row["ratio"] == 2.9 and row["baseline"] == gb.BASELINES["bench_ch2"]
+
+
+def test_sectioned_results_give_one_row_per_run():
+    res = {"results": {"packing": [{"n": 8, "seconds": 1.0}],
+                       "forces": [{"n": 8, "seconds_numba_list": 0.1,
+                                   "seconds_naive_all_pairs": 5.0, "speedup": 50.0}]}}
+    rows = gb.kernel_rows("bench_z", res)
+    assert [r["kernel"] for r in rows] == ["packing (n = 8)", "forces (n = 8)"]
+    assert rows[0]["baseline"] == "(timing only)" and rows[0]["ours_s"] == 1.0
+    assert rows[1]["ours_s"] == 0.1 and rows[1]["baseline_s"] == 5.0
+    assert rows[1]["ratio"] == 50.0 and rows[1]["baseline"] == "naive all pairs"
+
+
+def test_hertz_rows_use_rate_ratios():
+    res = {"R": 4, "N": 16, "results": {"numba kernel, 1 thread(s)": {"rate": 1.0},
+                                        "numba kernel, 2 thread(s)": {"rate": 2.0}},
+           "speedup_vs": {"numpy": 20.0}}
+    (row,) = gb.kernel_rows("bench_hertz", res)
+    assert row["kernel"].startswith("numba kernel, 2 thread(s)") and row["ratio"] == 20.0
+
+
+def test_dataset_file_times_from_created_stamps(tmp_path):
+    xr = pytest.importorskip("xarray")
+    d = tmp_path / "thesis" / "ch9"
+    d.mkdir(parents=True)
+    for name, stamp in [("ch9_a", "2026-01-01T00:00:00+00:00"),
+                        ("ch9_b", "2026-01-01T00:01:40+00:00"),
+                        ("ch9_c", "2026-01-01T05:00:00+00:00")]:
+        xr.Dataset({"x": ("i", [1.0])}, attrs={"created": stamp}).to_netcdf(
+            d / f"{name}.nc", engine="h5netcdf")
+    rows = gb.dataset_file_times("thesis", data_root=tmp_path)
+    assert [(r["dataset"], r["seconds"]) for r in rows] == [
+        ("ch9_a", None), ("ch9_b", 100.0), ("ch9_c", None)]
