@@ -584,6 +584,16 @@ SPECS = [
                            seed=20180, xi=0.5, particles=list(TRACE_PARTICLES), **_COMMON),
         build=build_big, fingerprint=_big_fingerprint, figures=("Fig 2.6",),
     ),
+    # Beyond the thesis: ten times the Fig 2.6 ensemble with the same seed, so realizations
+    # 0..9999 (``u_mean_first``) are exactly those of ch2_traces_10000.
+    DatasetSpec(
+        name="ch2_traces_100000", chapter=2, model_version=MODEL_VERSION,
+        description="100000-realization mean response, xi = 0.5 (Fig 2.6 beyond the thesis)",
+        profiles=profiles(dict(realizations=400, first=40, block_size=40),
+                           dict(realizations=100000, first=10000, block_size=1000),
+                           seed=20180, xi=0.5, particles=list(TRACE_PARTICLES), **_COMMON),
+        build=build_big, fingerprint=_big_fingerprint, figures=("Fig 2.6",),
+    ),
     DatasetSpec(
         name="ch2_peaks", chapter=2, model_version=MODEL_VERSION,
         description="Peak arrival at every particle (Fig 2.7 f)",
