@@ -241,7 +241,10 @@ def _flip_chunk(path, var):
 
 
 @pytest.mark.parametrize("damage", ["flip", "truncate"])
-def test_compute_moves_a_corrupt_file_aside_and_recomputes(root, capsys, damage):
+def test_compute_moves_a_corrupt_file_aside_and_recomputes(root, capsys, damage, monkeypatch):
+    import logging
+
+    monkeypatch.setattr(logging.getLogger("granwave"), "handlers", [])  # log to this stderr
     assert run(capsys, "compute", "toy_cli", "--no-progress")[0] == 0
     path = data_path("toy_cli", "thesis", root)
     good = open_checked(path)

@@ -8,6 +8,8 @@ quick profile (40 realizations of the Fig 2.6 ensemble in 4 blocks, about a seco
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 import pytest
 
@@ -51,6 +53,12 @@ def cluster():
         yield c
 
 
+@pytest.fixture
+def fresh_log(monkeypatch):
+    """Drop the CLI's log handler, so that main() binds a new one to this test's stderr."""
+    monkeypatch.setattr(logging.getLogger("granwave"), "handlers", [])
+
+
 @pytest.fixture(scope="module")
 def serial(tmp_path_factory):
     root = tmp_path_factory.mktemp("serial")
@@ -68,7 +76,8 @@ def test_dask_build_is_bit_identical_to_serial(cluster, serial, tmp_path):
     assert not any(datasets.checkpoint_path(NAME, "quick", tmp_path).parent.glob("*/*.npz"))
 
 
-def test_cli_scheduler_address_is_bit_identical(cluster, serial, tmp_path, capsys):
+def test_cli_scheduler_address_is_bit_identical(cluster, serial, tmp_path, capsys,
+                                                 fresh_log):
     code = cli.main(["--data-root", str(tmp_path), "compute", NAME, "--profile", "quick",
                      "--scheduler", cluster.scheduler_address, "--no-progress"])
     out, err = capsys.readouterr()
@@ -77,7 +86,7 @@ def test_cli_scheduler_address_is_bit_identical(cluster, serial, tmp_path, capsy
     _assert_bit_identical(datasets.get(NAME, "quick", root=tmp_path), serial)
 
 
-def test_cli_local_cluster_is_bit_identical(serial, tmp_path, capsys):
+def test_cli_local_cluster_is_bit_identical(serial, tmp_path, capsys, fresh_log):
     code = cli.main(["--data-root", str(tmp_path), "compute", NAME, "--profile", "quick",
                      "--scheduler", "local:2", "--no-progress"])
     out, err = capsys.readouterr()
