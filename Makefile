@@ -12,6 +12,7 @@
 #   WORKERS         worker processes for `make data`                    (2)
 #   PYTHON_BOOT     interpreter used to create the venv    (python3.11, else python3)
 #   CHROMIUM        browser driven by Playwright in the browser test    (/usr/bin/chromium)
+#   BOOK_HTML       built book that `make browser-check` opens          (book/_build/html)
 
 SHELL := /bin/bash
 .SHELLFLAGS := -eu -o pipefail -c
@@ -27,6 +28,7 @@ PROFILE ?= thesis
 PYTEST_WORKERS ?= 2
 # Debian's chromium package (`make browser-deps` installs it); Playwright's own download is unused.
 CHROMIUM ?= /usr/bin/chromium
+BOOK_HTML ?= book/_build/html
 PYTEST_ARGS ?=
 WORKERS ?= 2
 
@@ -99,7 +101,7 @@ book-check: $(STAMP)
 # Every page of the built book in headless Chromium: console errors, images, MathJax, offline,
 # cell errors (tests/browser_check.py). GRANWAVE_REQUIRE_BOOK=1 makes a missing build a failure.
 browser-check: $(STAMP) browser-deps
-	GRANWAVE_CHROMIUM="$(CHROMIUM)" GRANWAVE_BOOK_HTML="$(abspath book/_build/html)" \
+	GRANWAVE_CHROMIUM="$(CHROMIUM)" GRANWAVE_BOOK_HTML="$(abspath $(BOOK_HTML))" \
 	  "$(PY)" -m pytest -m browser tests/test_browser.py -p no:cacheprovider
 
 # Debian's chromium for the browser test (CI runs as root; otherwise sudo if available).

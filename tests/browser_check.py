@@ -233,8 +233,8 @@ def check_page(context, base_url: str, page_path: str, html_dir: str | os.PathLi
         except Exception:  # noqa: BLE001 - a page that never goes idle is reported below
             note("network never went idle", f"after {timeout_ms} ms")
         res = page.evaluate(_INSPECT_JS, timeout_ms)
-        # MathJax fetches its fonts and extensions while typesetting.
-        page.wait_for_load_state("networkidle", timeout=timeout_ms)
+        # Typeset math makes the browser fetch MathJax's web fonts: let those requests report.
+        page.wait_for_timeout(500)
     except Exception as exc:  # noqa: BLE001 - any browser failure is a failure of the page
         note("could not be checked", f"{type(exc).__name__}: {exc}")
         page.close()
