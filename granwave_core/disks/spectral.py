@@ -53,7 +53,13 @@ __all__ = [
     "VDOS_DEFAULTS",
 ]
 
-#: Defaults of :func:`vdos` chosen by the validation in ``benchmarks/bench_ch4_spectral.py``.
+#: Defaults of :func:`vdos`, chosen by ``benchmarks/bench_ch4_spectral.py`` (N = 2048, rho = 1,
+#: bins d omega = 0.05 on 0..7): per packing L1(KPM - dense) ~ 0.03, the same as L1 between the
+#: dense vDOS of two packings; highest peak within one bin, cutoff bin identical; ~1.3 s against
+#: 12 s (idle machine) to 100 s (loaded) for dense eigvalsh. The Jackson resolution
+#: ``d lambda ~ pi lambda_max / 1024`` gives ``d omega = d lambda / (2 omega) < 0.05`` above
+#: omega ~ 0.7 for lambda_max <= 45 (omega_c <= 6.7); the stochastic part averages out over
+#: configurations (16 vectors x 100 packings).
 VDOS_DEFAULTS = dict(n_moments=1024, n_vectors=16)
 
 

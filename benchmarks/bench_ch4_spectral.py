@@ -1,0 +1,223 @@
+"""Chapter 4 spectral estimators: KPM vDOS vs dense eigvalsh, Chebyshev VAF vs velocity Verlet.
+
+Run as ``python benchmarks/bench_ch4_spectral.py``; prints tables and writes
+``benchmarks/results/bench_ch4_spectral.json``. All ratios are measured in the same run.
+
+1. vDOS of N = 2048 packings (3N ~ 6144, phi = 0.9): dense ``numpy.linalg.eigvalsh`` against
+   the KPM estimator (:func:`granwave_core.disks.spectral.vdos`) for a grid of (n_moments,
+   n_vectors): time, L1 distance of the binned g(omega) (d omega = 0.05 on 0..7), highest-peak
+   and cutoff positions, per packing and for the mean over the packings.
+2. VAF of the L mode at rho = 1, k d0 ~ 0.38 pi on an N = 2048 packing (both k directions):
+   Chebyshev expansion against velocity Verlet with dt = 0.01 and 0.005 on t in [0, 100].
+3. Cost at the thesis size N = 32768: a 4 x 4 periodic tiling of an N = 2048 packing (same
+   local structure and nnz per row as a fresh N = 32768 packing; used only for timing).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import platform
+import sys
+import time
+from pathlib import Path
+
+import numba
+import numpy as np
+import scipy
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from granwave_core.disks.dynmat import dynamical_matrix  # noqa: E402
+from granwave_core.disks.packing import make_packing  # noqa: E402
+from granwave_core.disks.spectral import (  # noqa: E402
+    mass_normalized,
+    max_frequency,
+    spectral_bounds,
+    vdos,
+)
+from granwave_core.disks.waves import (  # noqa: E402
+    fit_damped_cosine,
+    mass_weight,
+    mode_response,
+    standing_wave,
+    vaf_chebyshev,
+    vaf_verlet,
+)
+
+N = 2048
+SEEDS = (0, 1)
+RHO = 1.0
+EDGES = np.round(np.arange(0.0, 7.0 + 1e-9, 0.05), 10)
+GRID = [(256, 8), (512, 8), (512, 16), (1024, 8), (1024, 16), (1024, 32), (2048, 16)]
+KD0 = 0.38 * np.pi
+
+
+def peak_and_cutoff(g):
+    """Centre of the highest bin; upper edge of the last bin with g > 1% of the maximum."""
+    centres = 0.5 * (EDGES[1:] + EDGES[:-1])
+    above = np.nonzero(g > 0.01 * g.max())[0]
+    return float(centres[np.argmax(g)]), float(EDGES[above[-1] + 1])
+
+
+def bench_vdos():
+    rows, dense, kpm = [], [], {c: [] for c in GRID}
+    per_config = []
+    for seed in SEEDS:
+        pk = make_packing(N, phi=0.9, seed=seed)
+        dm = dynamical_matrix(pk, RHO)
+        A = mass_normalized(dm.D, dm.mass)
+        t0 = time.perf_counter()
+        gd = vdos(A, EDGES, method="dense", n_zero=dm.n_zero)
+        t_dense = time.perf_counter() - t0
+        dense.append(gd)
+        t0 = time.perf_counter()
+        bounds = spectral_bounds(A)
+        t_bounds = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        wc = max_frequency(A)
+        t_wc = time.perf_counter() - t0
+        pd, cd = peak_and_cutoff(gd)
+        per_config.append(dict(seed=seed, dim=A.shape[0], nnz=int(A.nnz), n_zero=dm.n_zero,
+                               dense_seconds=t_dense, bounds_seconds=t_bounds,
+                               bounds=list(bounds), omega_c_eigsh=wc, omega_c_eigsh_seconds=t_wc,
+                               dense_peak=pd, dense_cutoff=cd))
+        for nm, nv in GRID:
+            t0 = time.perf_counter()
+            gk = vdos(A, EDGES, n_moments=nm, n_vectors=nv, rng=np.random.default_rng(seed),
+                      n_zero=dm.n_zero, bounds=bounds)
+            t_kpm = time.perf_counter() - t0 + t_bounds
+            kpm[(nm, nv)].append(gk)
+            pk_, ck = peak_and_cutoff(gk)
+            rows.append(dict(seed=seed, n_moments=nm, n_vectors=nv, seconds=t_kpm,
+                             speedup=t_dense / t_kpm, l1=float(np.abs(gk - gd).sum() * 0.05),
+                             peak=pk_, cutoff=ck, dense_peak=pd, dense_cutoff=cd))
+            print(f"seed {seed} KPM {nm:5d} x {nv:3d}: {t_kpm:6.2f} s "
+                  f"(dense {t_dense:6.1f} s, x{t_dense / t_kpm:5.1f}), L1 {rows[-1]['l1']:.4f}, "
+                  f"peak {pk_:.3f} ({pd:.3f}), cutoff {ck:.2f} ({cd:.2f})")
+    gmean = np.mean(dense, axis=0)
+    mean_rows = []
+    for c in GRID:
+        gk = np.mean(kpm[c], axis=0)
+        p, cut = peak_and_cutoff(gk)
+        mean_rows.append(dict(n_moments=c[0], n_vectors=c[1],
+                              l1_of_mean=float(np.abs(gk - gmean).sum() * 0.05),
+                              peak=p, cutoff=cut))
+        print(f"mean of {len(SEEDS)} packings, KPM {c[0]} x {c[1]}: "
+              f"L1 {mean_rows[-1]['l1_of_mean']:.4f}")
+    # the configuration-to-configuration L1 of the dense vDOS itself, for scale
+    l1_dense_pair = float(np.abs(dense[0] - dense[1]).sum() * 0.05)
+    print(f"dense vs dense (two packings): L1 {l1_dense_pair:.4f}")
+    return dict(per_config=per_config, kpm=rows, mean=mean_rows,
+                l1_dense_between_packings=l1_dense_pair, bin_width=0.05, rho=RHO, N=N)
+
+
+def bench_vaf(pk):
+    dm = dynamical_matrix(pk, RHO)
+    A = mass_normalized(dm.D, dm.mass)
+    n_k = int(round(KD0 * pk.box / (2 * np.pi)))
+    waves = [standing_wave(pk.pos, pk.diam, pk.box, "L", d, n_k, keep=dm.keep) for d in "xy"]
+    w0, P = mass_weight(np.stack([w.v0 for w in waves], 1), np.stack([w.obs for w in waves], 1),
+                        dm.mass)
+    t = np.round(np.arange(0.0, 100.0 + 1e-9, 0.1), 10)
+    t0 = time.perf_counter()
+    bounds = spectral_bounds(A)
+    r = vaf_chebyshev(A, w0, P, t, bounds=bounds, return_parts=True)
+    t_cheb = time.perf_counter() - t0
+    r2 = vaf_chebyshev(A, w0, P, t, bounds=bounds, n_moments=r.n_moments + 200)
+    out = dict(N=pk.n, dim=A.shape[0], nnz=int(A.nnz), n_k=n_k,
+               k_d0_over_pi=2 * n_k / pk.box, rho=RHO, mode="L", directions="x,y",
+               t_max=100.0, n_moments=r.n_moments, chebyshev_seconds=t_cheb,
+               chebyshev_vs_200_more_moments=float(np.abs(r.C - r2).max()), verlet={})
+    for dt in (0.01, 0.005):
+        t0 = time.perf_counter()
+        cv = vaf_verlet(A, w0, P, t, dt)
+        sec = time.perf_counter() - t0
+        out["verlet"][str(dt)] = dict(seconds=sec, max_abs_diff=float(np.abs(cv - r.C).max()),
+                                      cost_ratio=sec / t_cheb)
+        print(f"VAF N={pk.n}: Verlet dt={dt}: {sec:.2f} s (Chebyshev {t_cheb:.2f} s, "
+              f"x{sec / t_cheb:.0f}); max|C_cheb - C_verlet| = "
+              f"{out['verlet'][str(dt)]['max_abs_diff']:.2e}")
+    e = [out["verlet"][k]["max_abs_diff"] for k in ("0.01", "0.005")]
+    out["error_ratio_dt_halved"] = e[0] / e[1]
+    f = fit_damped_cosine(t, r.C)
+    out["fit"] = f._asdict()
+    print(f"  n_k = {n_k} (k d0 = {out['k_d0_over_pi']:.3f} pi), Eq 4.3 fit: omega = "
+          f"{f.omega:.4f}, gamma = {f.gamma:.4f}, rms {f.rms:.3f}; error ratio {e[0] / e[1]:.2f}")
+    return out
+
+
+def tile(pk, m):
+    """m x m periodic copies of a periodic packing (an equilibrated packing of m^2 N disks)."""
+    shifts = np.array([(i, j) for i in range(m) for j in range(m)], float) * pk.box
+    pos = (pk.pos[None, :, :] + shifts[:, None, :]).reshape(-1, 2)
+    return dataclasses.replace(pk, pos=pos, diam=np.tile(pk.diam, m * m), box=pk.box * m,
+                               rattlers=np.tile(pk.rattlers, m * m), seed=None)
+
+
+def bench_large(pk2048):
+    pk = tile(pk2048, 4)
+    t0 = time.perf_counter()
+    dm = dynamical_matrix(pk, RHO)
+    A = mass_normalized(dm.D, dm.mass)
+    t_build = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    bounds = spectral_bounds(A)
+    t_bounds = time.perf_counter() - t0
+    out = dict(N=pk.n, dim=A.shape[0], nnz=int(A.nnz), build_seconds=t_build,
+               bounds_seconds=t_bounds, omega_max=float(np.sqrt(bounds.hi)), runs=[])
+    n_k = int(round(KD0 * pk.box / (2 * np.pi)))
+    for t_max in (100.0, 200.0):
+        t = np.linspace(0.0, t_max, int(t_max * 10) + 1)
+        for mode, dirs in (("L", ("x",)), ("RT", ("x",)), ("L", ("x", "y"))):
+            t0 = time.perf_counter()
+            r = mode_response(A, dm.mass, pk.pos, pk.diam, pk.box, mode, n_k, t=t,
+                              keep=dm.keep, directions=dirs, bounds=bounds)
+            sec = time.perf_counter() - t0
+            out["runs"].append(dict(mode=mode, directions=",".join(dirs), t_max=t_max,
+                                    n_moments=r.n_moments, seconds=sec,
+                                    seconds_per_direction=sec / len(dirs)))
+            print(f"N={pk.n} (nnz {A.nnz:.2e}) {mode} dirs={dirs} t_max={t_max:.0f}: "
+                  f"{r.n_moments} moments, {sec:.2f} s")
+    # the spectrum from the same kind of recurrence (1024 Jackson-damped moments)
+    om = np.linspace(0.0, 7.0, 1401)
+    t0 = time.perf_counter()
+    mode_response(A, dm.mass, pk.pos, pk.diam, pk.box, "RT", n_k, omega=om, keep=dm.keep,
+                  directions=("x",), bounds=bounds, n_moments=1024)
+    out["spectrum_1024_moments_seconds"] = time.perf_counter() - t0
+    return out
+
+
+def main():
+    # JIT warm-up of the Chebyshev kernel on a tiny system
+    pk_small = make_packing(64, phi=0.9, seed=5)
+    dm = dynamical_matrix(pk_small, RHO)
+    w = standing_wave(pk_small.pos, pk_small.diam, pk_small.box, "L", "x", 1, keep=dm.keep)
+    w0, P = mass_weight(w.v0, w.obs, dm.mass)
+    vaf_chebyshev(mass_normalized(dm.D, dm.mass), w0, P, [0.0, 1.0])
+
+    t0 = time.perf_counter()
+    pk0 = make_packing(N, phi=0.9, seed=SEEDS[0])
+    t_pack = time.perf_counter() - t0
+    res_vdos = bench_vdos()
+    res_vaf = bench_vaf(pk0)
+    res_large = bench_large(pk0)
+    out = dict(
+        benchmark="bench_ch4_spectral", packing_seconds_N2048=t_pack,
+        vdos=res_vdos, vaf=res_vaf, large=res_large,
+        targets=dict(vdos_speedup=5.0, large_vaf_seconds_per_direction="a few"),
+        machine=dict(platform=platform.platform(), processor=platform.processor(),
+                     cpus=os.cpu_count(), numba_threads=numba.config.NUMBA_NUM_THREADS,
+                     load_average=list(os.getloadavg())),
+        versions=dict(python=platform.python_version(), numpy=np.__version__,
+                      scipy=scipy.__version__, numba=numba.__version__),
+    )
+    path = Path(__file__).resolve().parent / "results" / "bench_ch4_spectral.json"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(json.dumps(out, indent=2) + "\n")
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
