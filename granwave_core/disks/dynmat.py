@@ -94,8 +94,9 @@ class DynMat:
 
 def mass_weighted(dm: DynMat) -> sp.csr_matrix:
     """:math:`A = M^{-1/2} D M^{-1/2}`, symmetric CSR; ``eig(A) = eig(M^{-1} D)`` (thesis)."""
-    s = sp.diags(1.0 / np.sqrt(dm.mass))
-    return (s @ dm.D @ s).tocsr()
+    from granwave_core.disks.spectral import mass_normalized
+
+    return mass_normalized(dm.D, dm.mass)
 
 
 def contact_blocks(n_ij, r_ij, overlap, d_i, d_j, rho, *, prestress=True, rotations=True):

@@ -70,6 +70,7 @@ __all__ = [
     "chebyshev_moments",
     "vaf_chebyshev",
     "spectrum_chebyshev",
+    "response_from_moments",
     "vaf_verlet",
     "mode_response",
     "fit_damped_cosine",
@@ -318,6 +319,27 @@ def _response(A, w0, P, t, omega, bounds, n_moments):
         N = V.positive_int("n_moments", n_moments, minimum=4)
     mu = _moments(A, W, Pm, N, bounds)
     _check_moments(mu, np.linalg.norm(W, axis=0)[:, None] * np.linalg.norm(Pm, axis=0), bounds)
+    return response_from_moments(mu, bounds, t=t, omega=omega)
+
+
+def response_from_moments(mu, bounds, *, t=None, omega=None):
+    """VAF parts and spectrum from the moments ``mu[n, m, j]`` of :func:`chebyshev_moments`.
+
+    ``mu[0] = P^T w0`` is ``X(0)``, so ``den = sum mu[0]^2`` and the moments of the spectral
+    measure of ``num(t)`` are ``nu_n = sum_mj mu[n, m, j] mu[0, m, j]``. Pass a column subset
+    ``mu[:, cols]`` to evaluate some initial vectors of one blocked recurrence on their own.
+    ``t`` and ``omega`` must be validated grids (as in :func:`vaf_chebyshev`).
+    """
+    mu = np.asarray(mu, dtype=float)
+    if mu.ndim != 3 or mu.shape[0] < 4:
+        raise ValueError(f"mu must have shape (n_moments >= 4, m, j), got {mu.shape}")
+    bounds = _check_bounds(bounds)
+    N = mu.shape[0]
+    g0 = mu[0]
+    den = float(np.sum(g0 * g0))
+    if not den > 0:
+        raise ValueError("the observation vectors are orthogonal to w0 (|X(0)|^2 = 0); "
+                         "expected a non-zero initial projection, got 0")
     nu = np.einsum("nmj,mj->n", mu, g0)  # moments of the spectral measure of num(t)
     num = spec = None
     if t is not None:
