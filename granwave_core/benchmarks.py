@@ -75,6 +75,8 @@ def kernel_rows(name: str, res: dict | None) -> list[dict]:
                  "baseline": base, "ours_s": None, "baseline_s": None,
                  "ratio": float(ratio), "note": "ratio of particle-steps per second"}
                 for base, ratio in res.get("speedup_vs", {}).items()]
+    if name == "bench_ch4_spectral" and "vdos" in res and "vaf" in res:
+        return _ch4_spectral_rows(name, res)
     if isinstance(res.get("results"), dict):  # sections of runs, e.g. bench_ch4_packing
         rows = []
         for section, runs in res["results"].items():
@@ -88,6 +90,25 @@ def kernel_rows(name: str, res: dict | None) -> list[dict]:
         if rows:
             return rows
     return [_flat_row(name, res.get("benchmark", what), res)]
+
+
+def _ch4_spectral_rows(name: str, res: dict) -> list[dict]:
+    """KPM vDOS against dense eigvalsh, Chebyshev VAF against Verlet (bench_ch4_spectral)."""
+    vdos, vaf = res["vdos"], res["vaf"]
+    kpm = next((k for k in vdos["kpm"] if (k.get("n_moments"), k.get("n_vectors")) == (256, 8)),
+               vdos["kpm"][0])
+    dense = next((c for c in vdos["per_config"] if c.get("seed") == kpm.get("seed")),
+                 vdos["per_config"][0])
+    rows = [{"benchmark": name,
+             "kernel": f"KPM vDOS ({kpm['n_moments']} moments, {kpm['n_vectors']} vectors, "
+                       f"N = {vdos['N']})",
+             "baseline": "dense eigvalsh", "ours_s": kpm["seconds"],
+             "baseline_s": dense["dense_seconds"], "ratio": kpm.get("speedup")}]
+    for dt, run in sorted(vaf.get("verlet", {}).items(), key=lambda kv: float(kv[0])):
+        rows.append({"benchmark": name, "kernel": f"Chebyshev VAF (N = {vaf['N']})",
+                     "baseline": f"Verlet, dt = {dt}", "ours_s": vaf["chebyshev_seconds"],
+                     "baseline_s": run["seconds"], "ratio": run.get("cost_ratio")})
+    return rows
 
 
 _BASELINE_WORDS = ("baseline", "direct", "naive", "reference", "dense", "scipy", "numpy")

@@ -66,3 +66,14 @@ def test_dataset_file_times_from_created_stamps(tmp_path):
     rows = gb.dataset_file_times("thesis", data_root=tmp_path)
     assert [(r["dataset"], r["seconds"]) for r in rows] == [
         ("ch9_a", None), ("ch9_b", 100.0), ("ch9_c", None)]
+
+
+def test_ch4_spectral_rows():
+    res = {"vdos": {"N": 64, "per_config": [{"seed": 0, "dense_seconds": 10.0}],
+                    "kpm": [{"seed": 0, "n_moments": 256, "n_vectors": 8, "seconds": 0.5,
+                             "speedup": 20.0}]},
+           "vaf": {"N": 64, "chebyshev_seconds": 1.0,
+                   "verlet": {"0.01": {"seconds": 3.0, "cost_ratio": 3.0}}}}
+    kpm, vaf = gb.kernel_rows("bench_ch4_spectral", res)
+    assert (kpm["ours_s"], kpm["baseline_s"], kpm["ratio"]) == (0.5, 10.0, 20.0)
+    assert vaf["baseline"] == "Verlet, dt = 0.01" and vaf["ratio"] == 3.0
