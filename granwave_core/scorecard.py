@@ -45,6 +45,7 @@ TABLES = {
     "Table 2.4": "granwave_core.analysis.ch2:table2_4",
     "Table 2.5": "granwave_core.analysis.ch2:table2_5",
     "Table 2.6": "granwave_core.analysis.ch2:table2_6",
+    "Table 4.1": "granwave_core.analysis.ch4:table4_1",
 }
 
 #: Registered figure ids that draw no numbered thesis figure (illustrations of the book).

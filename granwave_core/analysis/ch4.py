@@ -176,3 +176,106 @@ def fit_tr_model(k, omega, unc, rho, *, l):  # noqa: E741
 def k_max(l):  # noqa: E741
     """Zone-boundary wavenumber of the model, pi / (2 l)."""
     return K_MAX_L / l
+
+
+# ------------------------------------------------------------------------------------------
+# dispersion branches, model fits and band edges from ch4_waves
+
+#: The k of Fig 4.2, k d0 ~ 0.38 pi.
+K_FIG42 = 0.38 * np.pi
+
+#: RT points used to fit (c_r, l): every k for rho >= RHO_FULL_FIT (where the thesis says the
+#: model describes the branch "perfectly"), and k <= K_LONG for every rho (long waves).
+RHO_FULL_FIT = 1.0
+K_LONG = np.pi / 2
+
+
+def nearest_k(waves, k):
+    """The stored wavenumber closest to ``k``."""
+    kk = waves["k"].values
+    return float(kk[np.argmin(np.abs(kk - k))])
+
+
+def branch(waves, mode, rho):
+    """Fitted branch of one mode: dict with k, omega, gamma, their uncertainties, rms."""
+    r = int(np.argmin(np.abs(waves["rho"].values - rho)))
+    sel = waves.isel(realization=r).sel(mode=mode)
+    return {"k": waves["k"].values, "omega": sel["omega_fit"].values,
+            "gamma": sel["gamma_fit"].values, "omega_unc": sel["omega_unc"].values,
+            "gamma_unc": sel["gamma_unc"].values, "rms": sel["fit_rms"].values}
+
+
+def rhos(waves, frictional=True):
+    r = [float(x) for x in waves["rho"].values]
+    return [x for x in r if x > 0] if frictional else r
+
+
+def lattice_fit(waves):
+    """(c_r, l) from the RT branches and c_t from the TR branches (module constants say which
+    points). Returns a dict with values and standard errors."""
+    ks, om, un, rr = [], [], [], []
+    kt, omt, unt, rt = [], [], [], []
+    for rho in rhos(waves):
+        b = branch(waves, "RT", rho)
+        m = np.isfinite(b["omega"]) & ((rho >= RHO_FULL_FIT) | (b["k"] <= K_LONG))
+        ks += list(b["k"][m])
+        om += list(b["omega"][m])
+        un += list(b["omega_unc"][m])
+        rr += [rho] * int(m.sum())
+        t = branch(waves, "TR", rho)
+        m = np.isfinite(t["omega"]) & (t["k"] <= K_LONG)
+        kt += list(t["k"][m])
+        omt += list(t["omega"][m])
+        unt += list(t["omega_unc"][m])
+        rt += [rho] * int(m.sum())
+    c_r, ell, se_c, se_l = fit_rt_model(ks, om, un, rr)
+    c_t, se_t = fit_tr_model(kt, omt, unt, rt, l=ell)
+    return {"c_r": c_r, "l": ell, "c_t": c_t, "se_c_r": se_c, "se_l": se_l, "se_c_t": se_t,
+            "n_rt": len(ks), "n_tr": len(kt)}
+
+
+def band_edges_numerical(waves, vdos=None):
+    """Numerical band edges per rho (Fig 4.7): RT at the smallest and the largest k, TR at the
+    largest k, and omega_c of the vDOS (when given). Dict of arrays over ``rhos(waves)``."""
+    from granwave_core.datasets.ch4 import case_name
+
+    out = {k: [] for k in ("rho", "omega_r0", "omega_r0_unc", "omega_r_kmax",
+                           "omega_r_kmax_unc", "omega_t_kmax", "omega_t_kmax_unc", "omega_c",
+                           "omega_c_unc")}
+    for rho in rhos(waves):
+        b, t = branch(waves, "RT", rho), branch(waves, "TR", rho)
+        out["rho"].append(rho)
+        out["omega_r0"].append(b["omega"][0])
+        out["omega_r0_unc"].append(b["omega_unc"][0])
+        out["omega_r_kmax"].append(b["omega"][-1])
+        out["omega_r_kmax_unc"].append(b["omega_unc"][-1])
+        out["omega_t_kmax"].append(t["omega"][-1])
+        out["omega_t_kmax_unc"].append(t["omega_unc"][-1])
+        if vdos is not None and case_name(rho) in vdos["case"].values:
+            w, s = cutoff(vdos, case_name(rho))
+        else:
+            w, s = np.nan, np.nan
+        out["omega_c"].append(w)
+        out["omega_c_unc"].append(s)
+    return {k: np.asarray(v, dtype=float) for k, v in out.items()}
+
+
+def table4_1(box: float = 8.0, n_k: int = 1):
+    """Table 4.1 as the code sets it up: the amplitudes (A_x, A_y, A_theta) and the wave vector
+    of :func:`granwave_core.disks.standing_wave` for each mode and direction, read off a disk
+    placed where sin(k . r) = 1 (so the velocity it gets is the amplitude itself)."""
+    import pandas as pd
+
+    from granwave_core.disks.waves import DIRECTIONS, MODES, standing_wave
+
+    q = box / (4 * n_k)  # k . r = pi/2 for k along x or along y
+    pos = np.array([[q, q], [3 * q, 3 * q]])
+    rows = []
+    for mode in MODES:
+        for d in DIRECTIONS:
+            sw = standing_wave(pos, np.ones(2), box, mode, d, n_k)
+            ax, ay, ath = sw.v0[:3]
+            kx, ky = sw.k / (2 * np.pi * n_k / box)
+            rows.append({"mode": mode, "A_x": ax, "A_y": ay, "A_theta": ath,
+                         "k_x": "k" if kx else "0", "k_y": "k" if ky else "0"})
+    return pd.DataFrame(rows)
