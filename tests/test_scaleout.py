@@ -24,12 +24,13 @@ except ImportError:  # tests/ imported as a package
 distributed = pytest.importorskip("distributed")
 
 NAME = "ch2_traces_10000"
-#: attributes that record when and where a file was made, not what it holds
-VOLATILE_ATTRS = ("created", "machine")
+#: attributes that record when and where a file was made, not what it holds (the commit can
+#: change between two builds of one test run in a shared working tree)
+VOLATILE_ATTRS = ("created", "machine", "git_commit", "git_dirty")
 
 
 def _assert_bit_identical(a, b):
-    """Every variable, coordinate and attribute (except creation time / machine) bit for bit."""
+    """Every variable, coordinate and attribute (except :data:`VOLATILE_ATTRS`) bit for bit."""
     assert sorted(a.variables) == sorted(b.variables)
     for v in a.variables:
         x, y = a[v].values, b[v].values
