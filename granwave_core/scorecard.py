@@ -196,8 +196,8 @@ def problems(figures=None, tables=None, inventory=None, book=BOOK) -> list[str]:
 
 
 #: Chapters whose page is still being written: their registered figures may not be shown on a
-#: page yet (:func:`not_on_a_page`). Empty this when Chapter 4 is complete.
-IN_PROGRESS = {"4"}
+#: page yet (:func:`not_on_a_page`). Empty when every chapter is complete.
+IN_PROGRESS: set = set()
 
 
 def not_on_a_page(table: pd.DataFrame | None = None) -> list[str]:

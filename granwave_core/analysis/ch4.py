@@ -49,9 +49,16 @@ def _smooth(g, w=PEAK_SMOOTH_BINS):
     return np.convolve(np.asarray(g, dtype=float), ker, mode="same")
 
 
-def peak_position(omega, g) -> float:
-    """Frequency of the highest maximum of g (smoothed, parabolic refinement)."""
+#: Lower end of the window of the "main" vDOS peak (the frictionless peak near 2.3 and its
+#: continuation with friction): at rho <= 0.2 a low-frequency rotational peak is higher.
+MAIN_PEAK_OMEGA_MIN = 2.0
+
+
+def peak_position(omega, g, omega_min: float = 0.0) -> float:
+    """Frequency of the highest maximum of g at omega >= omega_min (smoothed, parabolic
+    refinement)."""
     s = _smooth(g)
+    s = np.where(np.asarray(omega) >= omega_min, s, -np.inf)
     i = int(np.argmax(s))
     if 0 < i < s.size - 1:
         a, b, c = s[i - 1], s[i], s[i + 1]
@@ -73,11 +80,12 @@ def vdos_mean(vdos, case):
     return vdos["g"].sel(case=case).mean("realization").values
 
 
-def vdos_peak(vdos, case):
-    """Highest-peak frequency of the averaged vDOS and its jackknife SE over configurations."""
+def vdos_peak(vdos, case, omega_min: float = 0.0):
+    """Highest-peak frequency (at omega >= omega_min) of the averaged vDOS and its jackknife SE
+    over configurations."""
     g = vdos["g"].sel(case=case).values  # (realization, omega)
     om = vdos["omega"].values
-    return jackknife(lambda idx: peak_position(om, g[idx].mean(0)), g.shape[0])
+    return jackknife(lambda idx: peak_position(om, g[idx].mean(0), omega_min), g.shape[0])
 
 
 def second_peak(vdos, case, *, k_se: float = 3.0):

@@ -53,11 +53,13 @@ def claims(get) -> list[ClaimResult]:
         th["ch4.vdos_peak_frictionless"]["value"], float(w), float(se),
         f"rounding {ROUND_1DP} + half bin {half_bin:g} + 3 SE = {tol:.3f}",
         abs(float(w) - 2.3) <= tol, "errata-ch4-vdos")
-    peaks = [A.vdos_peak(vd, case_name(r)) for r in vrhos]
+    wmin = A.MAIN_PEAK_OMEGA_MIN
+    peaks = [A.vdos_peak(vd, case_name(r), wmin) for r in vrhos]
     ok, why = trend([p[0] for p in peaks], [p[1] for p in peaks], "increasing")
     add("ch4.peak_shift", "Fig 4.1, Sect 4.3",
-        "the highest vDOS peak moves to higher frequency as rho grows (rho = "
-        + ", ".join(f"{r:g}" for r in vrhos) + ")",
+        f"the main vDOS peak (highest maximum at omega >= {wmin:g}, where the frictionless peak "
+        "lies; at small rho a rotational peak at lower frequency is higher) moves up as rho "
+        "grows (rho = " + ", ".join(f"{r:g}" for r in vrhos) + ")",
         th["ch4.peak_shift"]["value"], {f"rho={r:g}": float(p[0]) for r, p in zip(vrhos, peaks)},
         {f"rho={r:g}": float(p[1]) for r, p in zip(vrhos, peaks)}, "trend rule: " + why, ok,
         "errata-ch4-vdos")
