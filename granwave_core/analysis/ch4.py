@@ -55,11 +55,15 @@ MAIN_PEAK_OMEGA_MIN = 2.0
 
 
 def peak_position(omega, g, omega_min: float = 0.0) -> float:
-    """Frequency of the highest maximum of g at omega >= omega_min (smoothed, parabolic
-    refinement)."""
+    """Frequency of the highest local maximum of g at omega >= omega_min (smoothed, parabolic
+    refinement); the global maximum when omega_min = 0."""
     s = _smooth(g)
-    s = np.where(np.asarray(omega) >= omega_min, s, -np.inf)
-    i = int(np.argmax(s))
+    if omega_min > 0:
+        idx, _ = find_peaks(s)
+        idx = idx[np.asarray(omega)[idx] >= omega_min]
+        i = int(idx[np.argmax(s[idx])]) if idx.size else int(np.argmax(s))
+    else:
+        i = int(np.argmax(s))
     if 0 < i < s.size - 1:
         a, b, c = s[i - 1], s[i], s[i + 1]
         den = a - 2 * b + c

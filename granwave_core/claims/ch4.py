@@ -11,7 +11,7 @@ from granwave_core.analysis import ch2 as A2
 from granwave_core.analysis import ch4 as A
 from granwave_core.claims import ClaimResult, trend
 from granwave_core.datasets.ch4 import case_name
-from granwave_core.disks.lattice import lattice_dispersion
+from granwave_core.disks.lattice import band_edges, lattice_dispersion
 
 CHAPTER = 4
 #: Half a unit of the last digit of a thesis value printed with one decimal ("~ 2.3").
@@ -139,9 +139,12 @@ def claims(get) -> list[ClaimResult]:
     uhi = float(b["omega_unc"][np.nanargmax(b["omega"])])
     tl, thh = th["ch4.rt_band"]["value"]
     ok = abs(lo - tl) <= ROUND_1DP + 3 * ulo and abs(hi - thh) <= ROUND_1DP + 3 * uhi
+    glo = float(b["gamma"][np.nanargmin(b["omega"])])
+    ghi = float(b["gamma"][np.nanargmax(b["omega"])])
     add("ch4.rt_band", "Fig 4.3(c), Sect 4.3",
         "range of the fitted RT frequencies omega_r(k) over k d0 = "
-        f"{b['k'][0]:.3f} ... {b['k'][-1]:.3f} at rho = 1 (the optical-like band)",
+        f"{b['k'][0]:.3f} ... {b['k'][-1]:.3f} at rho = 1 (the optical-like band); widened by "
+        f"the Lorentzian half-widths gamma at its ends it is [{lo - glo:.2f}, {hi + ghi:.2f}]",
         [tl, thh], [lo, hi], [ulo, uhi], f"each edge within rounding {ROUND_1DP} + 3 u", ok,
         "errata-ch4-band")
     # -- long-wave sound speeds ----------------------------------------------------------------
@@ -203,15 +206,21 @@ def claims(get) -> list[ClaimResult]:
         k_end = br["k"][-1]
         om_t, om_r = lattice_dispersion(np.array([k_end]), 0.2, c_t=fit["c_t"], c_r=fit["c_r"],
                                         l=fit["l"])
-        w_end = float(br["omega"][-1])
+        w_end, u_end = float(br["omega"][-1]), float(br["omega_unc"][-1])
+        vals = [w_end, float(om_t[0]), float(om_r[0])]
         ok = abs(w_end - om_t[0]) < abs(w_end - om_r[0]) and w_end < (1 - MODEL_REL_TOL) * om_r[0]
         add("ch4.rt_drop", "Fig 4.5, Sect 4.4",
             f"at rho = 0.2 the RT branch leaves Eq 4.5 and drops towards Eq 4.4 at large k: fitted "
-            f"omega_r at k d0 = {k_end:.3f} against the Eq 4.4 and Eq 4.5 values "
-            "[ours, Eq 4.4, Eq 4.5]", th["ch4.rt_drop"]["value"],
-            [w_end, float(om_t[0]), float(om_r[0])], float(br["omega_unc"][-1]),
+            f"omega_r at k d0 = {k_end:.3f} against the Eq 4.4 and Eq 4.5 values (our c_t, c_r, "
+            "l) [ours, Eq 4.4, Eq 4.5]", th["ch4.rt_drop"]["value"], vals, u_end,
             f"closer to Eq 4.4 than to Eq 4.5 and > {MODEL_REL_TOL:.0%} below Eq 4.5", ok,
             "errata-ch4-lattice")
+        rel = abs(w_end / om_t[0] - 1)
+        add("ch4.rt_drop_eq44", "Fig 4.5, Sect 4.4",
+            f"after the drop the RT branch is 'well explained by' Eq 4.4: relative deviation of "
+            f"the fitted omega_r at k d0 = {k_end:.3f}, rho = 0.2, from Eq 4.4 with c_t fitted to "
+            "the TR branch (the thesis gives no c_t)", "well explained by Eq 4.4", float(rel),
+            None, f"<= {MODEL_REL_TOL:.0%}", rel <= MODEL_REL_TOL, "errata-ch4-lattice")
     edges = A.band_edges_numerical(waves, vd)
     model0 = fit["c_r"] * np.sqrt(40 * edges["rho"])
     rel = np.abs(edges["omega_r0"] / model0 - 1)
@@ -240,6 +249,18 @@ def claims(get) -> list[ClaimResult]:
         {f"rho={r:g}": [float(a), float(c)] for r, a, c in
          zip(edges["rho"], edges["omega_r0"], edges["omega_r_kmax"])}, None,
         "difference > 3 combined uncertainties at every rho", ok, "errata-ch4-lattice")
+    small = edges["rho"] < 1
+    r_s, w_s = edges["rho"][small], edges["omega_r_kmax"][small]
+    a = float(np.polyfit(np.log(r_s), np.log(w_s), 1)[0]) if r_s.size >= 2 else np.nan
+    model = band_edges(r_s, c_t=1.0, c_r=1.0)["omega_r_kmax"]
+    a_model = float(np.polyfit(np.log(r_s), np.log(model), 1)[0]) if r_s.size >= 2 else np.nan
+    add("ch4.lower_edge_acoustic", "Fig 4.7, Sect 4.4",
+        "for rho < 1 the lower RT edge (omega_r at the largest k) follows the acoustic law "
+        "~ sqrt(10 rho) rather than the model's 2 c_r sqrt(3 rho + 1): log-log slope over rho = "
+        + ", ".join(f"{r:g}" for r in r_s) + f" (the model's lower edge has slope "
+        f"{a_model:.3f} there)", 0.5, a, None,
+        "|a - 1/2| <= 0.05 and closer to 1/2 than to the model's slope",
+        bool(abs(a - 0.5) <= 0.05 and abs(a - 0.5) < abs(a - a_model)), "errata-ch4-lattice")
     # -- eigenvector energies (Fig 4.6a) ---------------------------------------------------------
     sel = modes.sel(case=case_name(1.0))
     cnt = sel["count"].sum("realization").values

@@ -76,7 +76,7 @@ def fig4_6(modes):
         ax.semilogy(om, 5e-3 * np.where(g > 0, g, np.nan), "k--", lw=1, label=r"$5\times10^{-3} g$")
         ax.set_xlabel(r"$\omega t_0$")
         ax.set_title(fr"$\rho$ = {rho:g}")
-        ax.set_xlim(0, om[-1])
+        ax.set_xlim(0, om[cnt > 0].max() + 0.3)
     axes[0].set_ylabel("energy per eigenvector")
     axes[0].legend(fontsize=8)
     label_panels(axes)
