@@ -1,4 +1,5 @@
-"""Toy block functions and dataset builders for the framework tests (module level: picklable)."""
+"""Toy block functions and dataset builders for the framework tests (module level: picklable),
+and the file-damage helper of the corruption tests."""
 
 from __future__ import annotations
 
@@ -92,3 +93,17 @@ def toy_build_mutating(params, *, workers, checkpoint_dir, progress):
     ds = toy_build(params, workers=workers, checkpoint_dir=checkpoint_dir, progress=progress)
     params.clear()
     return ds
+
+
+def flip_in_chunk(path, var: str) -> None:
+    """Invert two bytes in the middle of the first HDF5 chunk of ``var`` (a silent bit rot that
+    only a checksum can detect)."""
+    import h5py
+
+    with h5py.File(path) as f:
+        info = f[var].id.get_chunk_info(0)
+    with open(path, "r+b") as fh:
+        fh.seek(info.byte_offset + info.size // 2)
+        b = fh.read(2)
+        fh.seek(info.byte_offset + info.size // 2)
+        fh.write(bytes(x ^ 0xFF for x in b))

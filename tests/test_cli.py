@@ -228,18 +228,6 @@ def test_compute_help_documents_the_engines(capsys):
 # corrupted files through `granwave compute`
 
 
-def _flip_chunk(path, var):
-    import h5py
-
-    with h5py.File(path) as f:
-        info = f[var].id.get_chunk_info(0)
-    with open(path, "r+b") as fh:
-        fh.seek(info.byte_offset + info.size // 2)
-        b = fh.read(2)
-        fh.seek(info.byte_offset + info.size // 2)
-        fh.write(bytes(x ^ 0xFF for x in b))
-
-
 @pytest.mark.parametrize("damage", ["flip", "truncate"])
 def test_compute_moves_a_corrupt_file_aside_and_recomputes(root, capsys, damage, monkeypatch):
     import logging
@@ -249,7 +237,7 @@ def test_compute_moves_a_corrupt_file_aside_and_recomputes(root, capsys, damage,
     path = data_path("toy_cli", "thesis", root)
     good = open_checked(path)
     if damage == "flip":
-        _flip_chunk(path, "fp_x")
+        toy.flip_in_chunk(path, "fp_x")
     else:
         path.write_bytes(path.read_bytes()[:-200])
     damaged = path.read_bytes()

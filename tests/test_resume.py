@@ -28,7 +28,6 @@ import time
 import uuid
 from pathlib import Path
 
-import h5py
 import numpy as np
 import pytest
 import xarray as xr
@@ -36,6 +35,11 @@ import xarray as xr
 from granwave_core import cli, datasets
 from granwave_core.datasets import DatasetSpec, VerifyResult, data_path, register, registered
 from granwave_core.ensemble import realization_rng, run_blocks
+
+try:
+    import _toy_blocks as toy
+except ImportError:  # tests/ imported as a package
+    from tests import _toy_blocks as toy
 
 REPO = Path(__file__).resolve().parent.parent
 NAME = "toy_resume"
@@ -187,22 +191,12 @@ def test_sigkill_mid_build_then_resume_is_identical(tmp_path):
     assert len({row.tobytes() for row in got["fp_ev"].values}) == PARAMS["realizations"]
 
 
-def _flip_in_chunk(path: Path, var: str) -> None:
-    with h5py.File(path) as f:
-        info = f[var].id.get_chunk_info(0)
-    with open(path, "r+b") as fh:
-        fh.seek(info.byte_offset + info.size // 2)
-        b = fh.read(2)
-        fh.seek(info.byte_offset + info.size // 2)
-        fh.write(bytes(x ^ 0xFF for x in b))
-
-
 def test_flipped_chunk_byte_is_moved_aside_and_recomputed_by_get(tmp_path):
     BUILDS.clear()
     with registered(SPEC):
         first = datasets.get(NAME, "quick", root=tmp_path, progress=False)
         path = data_path(NAME, "quick", tmp_path)
-        _flip_in_chunk(path, "fp_ev")
+        toy.flip_in_chunk(path, "fp_ev")
         corrupted = path.read_bytes()
         assert datasets.status(NAME, "quick", root=tmp_path) == "corrupt"
         assert datasets.verify(NAME, "quick", root=tmp_path).message.startswith("corrupt")

@@ -399,6 +399,16 @@ def _check_edges(omega_edges):
     return e
 
 
+def _vdos_args(A, omega_edges, n_zero):
+    A = _check_matrix(A)
+    edges = _check_edges(omega_edges)
+    n_zero = V.positive_int("n_zero", n_zero, minimum=0)
+    dim = A.shape[0]
+    if n_zero >= dim:
+        raise ValueError(f"n_zero must be < dim = {dim}, got {n_zero}")
+    return A, edges, n_zero, dim
+
+
 def vdos_dense(A, omega_edges, *, n_zero=0):
     """vDOS by dense diagonalisation (``numpy.linalg.eigvalsh``), same bins and normalisation.
 
@@ -406,12 +416,7 @@ def vdos_dense(A, omega_edges, *, n_zero=0):
     ``g = counts / ((dim - n_zero) * d_omega)`` so that ``sum g d_omega = 1`` when the bins cover
     the spectrum.
     """
-    A = _check_matrix(A)
-    edges = _check_edges(omega_edges)
-    n_zero = V.positive_int("n_zero", n_zero, minimum=0)
-    dim = A.shape[0]
-    if n_zero >= dim:
-        raise ValueError(f"n_zero must be < dim = {dim}, got {n_zero}")
+    A, edges, n_zero, dim = _vdos_args(A, omega_edges, n_zero)
     lam = np.linalg.eigvalsh(A.toarray())
     keep = np.sort(np.argsort(np.abs(lam), kind="stable")[n_zero:])
     omega = np.sqrt(np.maximum(lam[keep], 0.0))
@@ -446,12 +451,7 @@ def vdos(A, omega_edges, *, method="kpm", n_moments=None, n_vectors=None, rng=0,
     V.choice("method", method, {"kpm", "dense"})
     if method == "dense":
         return vdos_dense(A, omega_edges, n_zero=n_zero)
-    A = _check_matrix(A)
-    edges = _check_edges(omega_edges)
-    n_zero = V.positive_int("n_zero", n_zero, minimum=0)
-    dim = A.shape[0]
-    if n_zero >= dim:
-        raise ValueError(f"n_zero must be < dim = {dim}, got {n_zero}")
+    A, edges, n_zero, dim = _vdos_args(A, omega_edges, n_zero)
     n_moments = VDOS_DEFAULTS["n_moments"] if n_moments is None else n_moments
     n_vectors = VDOS_DEFAULTS["n_vectors"] if n_vectors is None else n_vectors
     bounds = spectral_bounds(A) if bounds is None else _check_bounds(bounds)
