@@ -41,9 +41,19 @@ def positive_int(name: str, n, minimum: int = 1) -> int:
     return int(n)
 
 
+def real_array(name: str, a) -> np.ndarray:
+    """``a`` as a float64 array; anything that is not real numbers is a ValueError naming it."""
+    try:
+        return np.asarray(a, dtype=float)
+    except (TypeError, ValueError):
+        text = repr(a)
+        raise ValueError(f"{name} must be an array of real numbers, got "
+                         f"{text if len(text) <= 60 else text[:57] + '...'}") from None
+
+
 def positive_array(name: str, a, ndim: int = 1) -> np.ndarray:
     """Return ``a`` as a float64 array of ``ndim`` dimensions, non-empty, finite and > 0."""
-    arr = np.asarray(a, dtype=float)
+    arr = real_array(name, a)
     if arr.ndim != ndim:
         raise ValueError(
             f"{name} must be a {ndim}-D array, got {arr.ndim}-D with shape {arr.shape}")
@@ -60,7 +70,7 @@ def positive_array(name: str, a, ndim: int = 1) -> np.ndarray:
 
 def finite_array(name: str, a, ndim: int | None = None) -> np.ndarray:
     """Return ``a`` as a finite float64 array (optionally of ``ndim`` dimensions)."""
-    arr = np.asarray(a, dtype=float)
+    arr = real_array(name, a)
     if ndim is not None and arr.ndim != ndim:
         raise ValueError(
             f"{name} must be a {ndim}-D array, got {arr.ndim}-D with shape {arr.shape}")

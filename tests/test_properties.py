@@ -327,3 +327,31 @@ def test_dynamical_matrix_not_a_packing(data_dir, packing):
     dynmat, _ = packing
     rejects(lambda: dynmat.dynamical_matrix(np.zeros((4, 2)), 1.0), "packing",
             data_dir=data_dir)
+
+
+# -- messages found wanting by the property tests (fixed; kept as plain regression tests) -----
+
+
+def test_non_numeric_masses_name_the_parameter():
+    from granwave_core.chain import eigenmodes
+
+    with pytest.raises(ValueError, match=r"masses must be an array of real numbers, got \['a'\]"):
+        eigenmodes(["a"])
+
+
+def test_empty_eigenvector_matrix_is_refused():
+    from granwave_core.chain import participation_ratio
+
+    with pytest.raises(ValueError, match=r"S must be non-empty, got shape \(0, 0\)"):
+        participation_ratio(np.zeros((0, 0)))
+
+
+def test_nan_search_window_is_refused():
+    from granwave_core.chain import front_markers
+
+    t = np.linspace(0, 10, 101)
+    u = np.sin(t)[None]
+    with pytest.raises(ValueError, match="t_end must be a time"):
+        front_markers(t, u, t_end=np.nan)
+    assert np.array_equal(front_markers(t, u, t_end=np.inf), front_markers(t, u),
+                          equal_nan=True)

@@ -92,7 +92,9 @@ def _ends(t, t_end, shape):
     """Per-row sample counts of the search windows ``t < t_end`` (all samples if None)."""
     if t_end is None:
         return np.full(int(np.prod(shape)), t.size, dtype=np.int64)
-    te = np.broadcast_to(np.asarray(t_end, dtype=float), shape).ravel()
+    te = np.broadcast_to(V.real_array("t_end", t_end), shape).ravel()
+    if np.any(np.isnan(te)):
+        raise ValueError("t_end must be a time (or +inf for the whole signal), got nan")
     return np.searchsorted(t, te, side="left").astype(np.int64)
 
 

@@ -26,6 +26,8 @@ def participation_ratio(S) -> np.ndarray:
     N = 256), except mode j = (N + 1) / 2 when N is odd, which has ``P = (N + 1) / 2``.
     """
     S = V.finite_array("S", S, ndim=2)
+    if S.size == 0:
+        raise ValueError(f"S must be non-empty, got shape {S.shape}")
     s2 = S**2
     norm = s2.sum(axis=0)
     if np.any(norm == 0):

@@ -214,9 +214,11 @@ def _big_fingerprint(p, realizations):
 
 
 def build_big(p, *, workers=1, checkpoint_dir=None, progress=True):
-    """Mean u(t) of 10000 realizations; the first ``first`` realizations are kept separately."""
+    """Mean u(t) of ``realizations`` realizations (10000 for Fig 2.6, 100000 for the larger
+    ensemble); the first ``first`` realizations are kept separately."""
     res = run_blocks(_big_block, p["realizations"], block_size=p["block_size"], workers=workers,
-                     checkpoint_dir=checkpoint_dir, progress=progress, desc="ch2_traces_10000",
+                     checkpoint_dir=checkpoint_dir, progress=progress,
+                     desc=f"ch2_traces_{p['realizations']}",
                      **_big_kwargs(p))
     t = time_grid(p["t_max"], p["n_t"])
     sums, counts = res["sum_u"], res["count"]
