@@ -30,26 +30,25 @@ def _snapshots(ax, imp, xi):
     ax.set_ylim(1e-13, None)
 
 
-@styled
-def fig3_2(impulse):
-    """<TE_p> vs p at several times, xi = 0 (a) and 0.05 (b)."""
+def _snapshot_pair(impulse, xis):
     fig, axes = plt.subplots(1, 2, figsize=(8, 3), layout="constrained", sharey=True)
-    for ax, xi in zip(axes, (0.0, 0.05)):
+    for ax, xi in zip(axes, xis):
         _snapshots(ax, impulse, xi)
     axes[0].legend(ncol=2, fontsize=6)
     label_panels(axes)
     return fig
+
+
+@styled
+def fig3_2(impulse):
+    """<TE_p> vs p at several times, xi = 0 (a) and 0.05 (b)."""
+    return _snapshot_pair(impulse, (0.0, 0.05))
 
 
 @styled
 def fig3_3(impulse):
     """<TE_p> vs p at several times, xi = 0.1 (a) and 0.35 (b)."""
-    fig, axes = plt.subplots(1, 2, figsize=(8, 3), layout="constrained", sharey=True)
-    for ax, xi in zip(axes, (0.1, 0.35)):
-        _snapshots(ax, impulse, xi)
-    axes[0].legend(ncol=2, fontsize=6)
-    label_panels(axes)
-    return fig
+    return _snapshot_pair(impulse, (0.1, 0.35))
 
 
 @styled
