@@ -48,6 +48,7 @@ import scipy.fft
 from scipy.optimize import curve_fit
 
 from granwave_core import _validate as V
+from granwave_core._numba import njit
 from granwave_core.disks.spectral import (
     _cheb_first,
     _cheb_step,
@@ -264,19 +265,52 @@ def chebyshev_moments(A, w0, P, n_moments, *, bounds):
 def _moments(A, W, Pm, N, bounds):
     mu = np.empty((N, W.shape[1], Pm.shape[2]))
     t_prev = W.copy()
-    mu[0] = np.einsum("imj,im->mj", Pm, t_prev)
+    _project(Pm, t_prev, mu[0])
     t_cur = np.ascontiguousarray(_cheb_first(A, bounds, W))
-    mu[1] = np.einsum("imj,im->mj", Pm, t_cur)
+    _project(Pm, t_cur, mu[1])
     inv_a, b = 1.0 / bounds.a, bounds.b
     for n in range(2, N):
         _cheb_step(A.indptr, A.indices, A.data, inv_a, b, t_cur, t_prev)
         t_prev, t_cur = t_cur, t_prev
-        mu[n] = np.einsum("imj,im->mj", Pm, t_cur)
+        _project(Pm, t_cur, mu[n])
     return mu
 
 
+@njit
+def _project(Pm, T, out):
+    """In place ``out[m, j] = sum_i Pm[i, m, j] T[i, m]`` (the ``mu[n]`` of
+    :func:`chebyshev_moments`), summed over rows i in order (deterministic)."""
+    n, M, J = Pm.shape
+    for m in range(M):
+        for j in range(J):
+            out[m, j] = 0.0
+    for i in range(n):
+        for m in range(M):
+            x = T[i, m]
+            for j in range(J):
+                out[m, j] += Pm[i, m, j] * x
+
+
+_COS_CACHE: dict = {}
+
+
 def _cos_coefficients(t, bounds, N):
-    """Chebyshev coefficients ``c[i, n]`` of ``cos(t_i sqrt(a x + b))`` on [-1, 1] (DCT-II)."""
+    """Chebyshev coefficients ``c[i, n]`` of ``cos(t_i sqrt(a x + b))`` on [-1, 1] (DCT-II).
+
+    Memoised on (t, bounds, N) for the last few calls: a block of standing waves evaluates
+    hundreds of responses on one time grid with one recurrence length (read-only result)."""
+    key = (np.asarray(t, dtype=float).tobytes(), float(bounds.a), float(bounds.b), int(N))
+    c = _COS_CACHE.get(key)
+    if c is None:
+        c = _cos_coefficients_uncached(np.asarray(t, dtype=float), bounds, N)
+        c.setflags(write=False)
+        if len(_COS_CACHE) >= 4:
+            _COS_CACHE.pop(next(iter(_COS_CACHE)))
+        _COS_CACHE[key] = c
+    return c
+
+
+def _cos_coefficients_uncached(t, bounds, N):
     K = max(2 * N, 64)
     x = np.cos(np.pi * (np.arange(K) + 0.5) / K)
     lam = bounds.a * x + bounds.b

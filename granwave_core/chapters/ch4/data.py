@@ -48,9 +48,10 @@ RATIO = 1.4
 TOL = 1e-6
 OMEGA_EDGES = (0.0, 7.5, 0.05)  # start, stop, width of the vDOS bins
 RHOS = (0.0, 0.1, 0.2, 0.4, 0.6, 1.0, 2.0)
-#: Wavenumbers k = 2 pi n / L of the standing waves (N = 32768: L = 171.4 d0, so n = 33 is
-#: k d0 = 0.385 pi, the k of Fig 4.2, and n = 85 is k d0 = 0.99 pi).
-N_KS = (2, 3, 4, 6, 8, 11, 14, 18, 22, 27, 33, 40, 50, 60, 72, 85)
+#: Wavenumbers k = 2 pi n / L of the standing waves, every integer n from 2 to 85 (evenly spaced,
+#: so Fig 4.3's spectra are drawn on 84 k; N = 32768: L = 171.4 d0, so n = 33 is k d0 = 0.385 pi,
+#: the k of Fig 4.2, and n = 85 is k d0 = 0.99 pi). The cost is linear in the number of k.
+N_KS = tuple(range(2, 86))
 
 
 def packing_seed(seed: int, r: int) -> int:
@@ -418,7 +419,7 @@ SPECS = [
         name="ch4_waves", chapter=4, model_version=MODEL_VERSION,
         description="standing waves: VAFs, spectra, Eq 4.3 fits, N = 32768 (Figs 4.2-4.5, 4.7)",
         profiles=profiles(
-            quick=dict(n=512, rhos=[0.0, 0.2, 1.0], n_ks=[1, 2, 3, 4, 6, 8, 10],
+            quick=dict(n=512, rhos=[0.0, 0.2, 1.0], n_ks=list(range(1, 11)),
                        t_max=60.0),
             thesis=dict(n=32768, rhos=list(RHOS), n_ks=list(N_KS), t_max=200.0),
             dt_out=0.1, omega_grid=[0.0, 8.0, 0.02], **COMMON),
