@@ -1,12 +1,16 @@
 """Chapter 4 spectral estimators: KPM vDOS vs dense eigvalsh, Chebyshev VAF vs velocity Verlet.
 
-Run as ``python benchmarks/bench_ch4_spectral.py``; prints tables and writes
-``benchmarks/results/bench_ch4_spectral.json``. All ratios are measured in the same run.
+Run as ``python benchmarks/bench_ch4_spectral.py [--sections vdos,vaf,large]``; prints tables
+and writes ``benchmarks/results/bench_ch4_spectral.json`` (sections not run are kept from the
+previous file, each with the machine and time it was measured on). All ratios are measured in
+the same run.
 
-1. vDOS of N = 2048 packings (3N ~ 6144, phi = 0.9): dense ``numpy.linalg.eigvalsh`` against
-   the KPM estimator (:func:`granwave_core.disks.spectral.vdos`) for a grid of (n_moments,
-   n_vectors): time, L1 distance of the binned g(omega) (d omega = 0.05 on 0..7), highest-peak
-   and cutoff positions, per packing and for the mean over the packings.
+1. vDOS (issue 15 target): 10 packings of N = 2048 disks (3N ~ 6144, phi = 0.9) at rho = 0 and
+   rho = 1: dense ``numpy.linalg.eigvalsh`` against the KPM estimator
+   (:func:`granwave_core.disks.spectral.vdos`) for a grid of (n_moments, n_vectors): time
+   (bounds included), L1 distance of the binned g(omega) (d omega = 0.05 on 0..7) per packing,
+   and -- the target -- L1 between the ensemble means over the 10 packings and the speed-up
+   (total dense time / total KPM time). Target: L1 <= 0.02 at both rho and >= 20x.
 2. VAF of the L mode at rho = 1, k d0 ~ 0.38 pi on an N = 2048 packing (both k directions):
    Chebyshev expansion against velocity Verlet with dt = 0.01 and 0.005 on t in [0, 100].
 3. Cost at the thesis size N = 32768: a 4 x 4 periodic tiling of an N = 2048 packing (same
@@ -15,7 +19,9 @@ Run as ``python benchmarks/bench_ch4_spectral.py``; prints tables and writes
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
+import os
 import sys
 import time
 from pathlib import Path
@@ -24,12 +30,11 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from granwave_core.benchmarks import write_result  # noqa: E402
+from granwave_core.benchmarks import load, machine, write_result  # noqa: E402
 from granwave_core.disks.dynmat import dynamical_matrix  # noqa: E402
 from granwave_core.disks.packing import make_packing  # noqa: E402
 from granwave_core.disks.spectral import (  # noqa: E402
     mass_normalized,
-    max_frequency,
     spectral_bounds,
     vdos,
 )
@@ -43,10 +48,13 @@ from granwave_core.disks.waves import (  # noqa: E402
 )
 
 N = 2048
-SEEDS = (0, 1)
-RHO = 1.0
+SEEDS = tuple(range(int(os.environ.get("BENCH_VDOS_CONFIGS", 10))))  # the target: 10
+RHOS = (0.0, 1.0)
+RHO = 1.0  # the VAF and large-system sections
 EDGES = np.round(np.arange(0.0, 7.0 + 1e-9, 0.05), 10)
-GRID = [(256, 8), (512, 8), (512, 16), (1024, 8), (1024, 16), (1024, 32), (2048, 16)]
+#: (n_moments, n_vectors); ch4_vdos was computed with (1024, 8), VDOS_DEFAULTS are (1024, 16)
+GRID = [(256, 8), (512, 8), (512, 16), (1024, 8), (1024, 16), (2048, 16)]
+TARGET = dict(l1_of_mean=0.02, speedup=20.0)
 KD0 = 0.38 * np.pi
 
 
@@ -58,55 +66,65 @@ def peak_and_cutoff(g):
 
 
 def bench_vdos():
-    rows, dense, kpm = [], [], {c: [] for c in GRID}
-    per_config = []
+    per_config, rows = [], []
+    dense = {rho: [] for rho in RHOS}
+    kpm = {(rho, c): [] for rho in RHOS for c in GRID}
+    t_dense = {rho: 0.0 for rho in RHOS}
+    t_kpm = {(rho, c): 0.0 for rho in RHOS for c in GRID}
     for seed in SEEDS:
         pk = make_packing(N, phi=0.9, seed=seed)
-        dm = dynamical_matrix(pk, RHO)
-        A = mass_normalized(dm.D, dm.mass)
-        t0 = time.perf_counter()
-        gd = vdos(A, EDGES, method="dense", n_zero=dm.n_zero)
-        t_dense = time.perf_counter() - t0
-        dense.append(gd)
-        t0 = time.perf_counter()
-        bounds = spectral_bounds(A)
-        t_bounds = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        wc = max_frequency(A)
-        t_wc = time.perf_counter() - t0
-        pd, cd = peak_and_cutoff(gd)
-        per_config.append(dict(seed=seed, dim=A.shape[0], nnz=int(A.nnz), n_zero=dm.n_zero,
-                               dense_seconds=t_dense, bounds_seconds=t_bounds,
-                               bounds=list(bounds), omega_c_eigsh=wc, omega_c_eigsh_seconds=t_wc,
-                               dense_peak=pd, dense_cutoff=cd))
-        for nm, nv in GRID:
+        for rho in RHOS:
+            dm = dynamical_matrix(pk, rho)
+            A = mass_normalized(dm.D, dm.mass)
             t0 = time.perf_counter()
-            gk = vdos(A, EDGES, n_moments=nm, n_vectors=nv, rng=np.random.default_rng(seed),
-                      n_zero=dm.n_zero, bounds=bounds)
-            t_kpm = time.perf_counter() - t0 + t_bounds
-            kpm[(nm, nv)].append(gk)
-            pk_, ck = peak_and_cutoff(gk)
-            rows.append(dict(seed=seed, n_moments=nm, n_vectors=nv, seconds=t_kpm,
-                             speedup=t_dense / t_kpm, l1=float(np.abs(gk - gd).sum() * 0.05),
-                             peak=pk_, cutoff=ck, dense_peak=pd, dense_cutoff=cd))
-            print(f"seed {seed} KPM {nm:5d} x {nv:3d}: {t_kpm:6.2f} s "
-                  f"(dense {t_dense:6.1f} s, x{t_dense / t_kpm:5.1f}), L1 {rows[-1]['l1']:.4f}, "
-                  f"peak {pk_:.3f} ({pd:.3f}), cutoff {ck:.2f} ({cd:.2f})")
-    gmean = np.mean(dense, axis=0)
+            gd = vdos(A, EDGES, method="dense", n_zero=dm.n_zero)
+            sec_dense = time.perf_counter() - t0
+            dense[rho].append(gd)
+            t_dense[rho] += sec_dense
+            t0 = time.perf_counter()
+            bounds = spectral_bounds(A)
+            t_bounds = time.perf_counter() - t0
+            pd, cd = peak_and_cutoff(gd)
+            per_config.append(dict(seed=seed, rho=rho, dim=A.shape[0], nnz=int(A.nnz),
+                                   n_zero=dm.n_zero, dense_seconds=sec_dense,
+                                   bounds_seconds=t_bounds, bounds=list(bounds),
+                                   dense_peak=pd, dense_cutoff=cd))
+            for nm, nv in GRID:
+                t0 = time.perf_counter()
+                gk = vdos(A, EDGES, n_moments=nm, n_vectors=nv,
+                          rng=np.random.default_rng(seed), n_zero=dm.n_zero, bounds=bounds)
+                sec = time.perf_counter() - t0 + t_bounds
+                kpm[(rho, (nm, nv))].append(gk)
+                t_kpm[(rho, (nm, nv))] += sec
+                pk_, ck = peak_and_cutoff(gk)
+                rows.append(dict(seed=seed, rho=rho, n_moments=nm, n_vectors=nv, seconds=sec,
+                                 speedup=sec_dense / sec, l1=float(np.abs(gk - gd).sum() * 0.05),
+                                 peak=pk_, cutoff=ck, dense_peak=pd, dense_cutoff=cd))
+                print(f"seed {seed} rho {rho:g} KPM {nm:5d} x {nv:3d}: {sec:6.2f} s (dense "
+                      f"{sec_dense:6.1f} s, x{sec_dense / sec:5.1f}), L1 {rows[-1]['l1']:.4f}",
+                      flush=True)
     mean_rows = []
     for c in GRID:
-        gk = np.mean(kpm[c], axis=0)
-        p, cut = peak_and_cutoff(gk)
-        mean_rows.append(dict(n_moments=c[0], n_vectors=c[1],
-                              l1_of_mean=float(np.abs(gk - gmean).sum() * 0.05),
-                              peak=p, cutoff=cut))
-        print(f"mean of {len(SEEDS)} packings, KPM {c[0]} x {c[1]}: "
-              f"L1 {mean_rows[-1]['l1_of_mean']:.4f}")
-    # the configuration-to-configuration L1 of the dense vDOS itself, for scale
-    l1_dense_pair = float(np.abs(dense[0] - dense[1]).sum() * 0.05)
-    print(f"dense vs dense (two packings): L1 {l1_dense_pair:.4f}")
-    return dict(per_config=per_config, kpm=rows, mean=mean_rows,
-                l1_dense_between_packings=l1_dense_pair, bin_width=0.05, rho=RHO, N=N)
+        row = dict(n_moments=c[0], n_vectors=c[1], configurations=len(SEEDS))
+        for rho in RHOS:
+            gm, gk = np.mean(dense[rho], axis=0), np.mean(kpm[(rho, c)], axis=0)
+            p, cut = peak_and_cutoff(gk)
+            row[f"rho={rho:g}"] = dict(
+                l1_of_mean=float(np.abs(gk - gm).sum() * 0.05), peak=p, cutoff=cut,
+                dense_peak=peak_and_cutoff(gm)[0], dense_seconds=t_dense[rho],
+                kpm_seconds=t_kpm[(rho, c)], speedup=t_dense[rho] / t_kpm[(rho, c)])
+        row["passes"] = all(row[f"rho={r:g}"]["l1_of_mean"] <= TARGET["l1_of_mean"]
+                            and row[f"rho={r:g}"]["speedup"] >= TARGET["speedup"] for r in RHOS)
+        mean_rows.append(row)
+        print(f"mean of {len(SEEDS)} packings, KPM {c[0]} x {c[1]}: " + ", ".join(
+            f"rho {r:g}: L1 {row[f'rho={r:g}']['l1_of_mean']:.4f}, "
+            f"x{row[f'rho={r:g}']['speedup']:.1f}" for r in RHOS)
+            + ("  PASS" if row["passes"] else "  fail"))
+    l1_dense_pair = float(np.abs(dense[RHO][0] - dense[RHO][1]).sum() * 0.05)
+    print(f"dense vs dense (two packings, rho {RHO:g}): L1 {l1_dense_pair:.4f}")
+    return dict(per_config=per_config, kpm=rows, mean=mean_rows, target=TARGET,
+                l1_dense_between_packings=l1_dense_pair, bin_width=0.05, rhos=list(RHOS), N=N,
+                seeds=list(SEEDS), machine=machine())
 
 
 def bench_vaf(pk):
@@ -186,24 +204,31 @@ def bench_large(pk2048):
 
 
 def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sections", default="vdos,vaf,large")
+    sections = set(ap.parse_args().sections.split(","))
     # JIT warm-up of the Chebyshev kernel on a tiny system
     pk_small = make_packing(64, phi=0.9, seed=5)
     dm = dynamical_matrix(pk_small, RHO)
     w = standing_wave(pk_small.pos, pk_small.diam, pk_small.box, "L", "x", 1, keep=dm.keep)
     w0, P = mass_weight(w.v0, w.obs, dm.mass)
     vaf_chebyshev(mass_normalized(dm.D, dm.mass), w0, P, [0.0, 1.0])
+    vdos(mass_normalized(dm.D, dm.mass), EDGES, n_moments=16, n_vectors=2, n_zero=dm.n_zero)
 
-    t0 = time.perf_counter()
-    pk0 = make_packing(N, phi=0.9, seed=SEEDS[0])
-    t_pack = time.perf_counter() - t0
-    res_vdos = bench_vdos()
-    res_vaf = bench_vaf(pk0)
-    res_large = bench_large(pk0)
-    out = dict(
-        benchmark="bench_ch4_spectral", packing_seconds_N2048=t_pack,
-        vdos=res_vdos, vaf=res_vaf, large=res_large,
-        targets=dict(vdos_speedup=5.0, large_vaf_seconds_per_direction="a few"),
-    )
+    out = load("bench_ch4_spectral") or {}
+    out.update(benchmark="bench_ch4_spectral",
+               targets=dict(vdos=TARGET, large_vaf_seconds_per_direction="a few"))
+    if "vdos" in sections:
+        out["vdos"] = bench_vdos()
+    if sections & {"vaf", "large"}:
+        t0 = time.perf_counter()
+        pk0 = make_packing(N, phi=0.9, seed=SEEDS[0])
+        out["packing_seconds_N2048"] = time.perf_counter() - t0
+        if "vaf" in sections:
+            out["vaf"] = dict(bench_vaf(pk0), machine=machine())
+        if "large" in sections:
+            out["large"] = dict(bench_large(pk0), machine=machine())
+    out["machine"] = machine()
     print(f"wrote {write_result('bench_ch4_spectral', out)}")
 
 

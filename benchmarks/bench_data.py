@@ -1,11 +1,19 @@
-"""Benchmark: regenerate every thesis-profile dataset from its seeds, timed per dataset.
+"""Benchmark: regenerate every dataset of a profile from its seeds, timed per dataset.
 
-Recomputes each registered dataset into a temporary data root (the committed files are not
-touched) with 2 worker processes, then compares every data variable with the committed file:
-the regenerated data must be bit-identical (a full proof that the committed data are current;
-``granwave verify`` checks a sample of realizations in CI). Run from the repository root:
-``python benchmarks/bench_data.py [--workers N] [NAME ...]``; results go to
-benchmarks/results/bench_data.json.
+Design (issue 15, "whole thesis in 30 minutes on 2 cores"): each registered dataset (or the
+NAMEs given) is recomputed into a temporary data root -- the committed files are never touched
+-- with ``--workers`` worker processes (default 2), one after the other, and compared with the
+committed file of the same profile, variable by variable and coordinate by coordinate:
+``identical`` (bit for bit, NaN = NaN), else the largest difference relative to each variable's
+largest magnitude (a kernel that changed by rounding shows ~1e-14; the lead then re-commits
+those files from a clean tree, since ``granwave verify`` needs fresh provenance). The table of
+seconds per dataset, the total and the machine (with its load) go to
+``benchmarks/results/bench_data.json`` for the thesis profile only (the performance page shows
+it); ``--profile quick`` checks the script and the quick files in a few minutes.
+
+Run from the repository root: ``python benchmarks/bench_data.py [--profile P] [--workers N]
+[NAME ...]``. Exit status 1 if a dataset differs from its committed file by more than
+``--rtol`` (default 1e-10, the tolerance of ``granwave verify``), 0 otherwise.
 """
 
 from __future__ import annotations
@@ -24,39 +32,68 @@ sys.path.insert(0, str(ROOT))
 
 from granwave_core import datasets  # noqa: E402
 from granwave_core.benchmarks import write_result  # noqa: E402
-from granwave_core.store import open_checked  # noqa: E402
+from granwave_core.store import CorruptDataError, open_checked  # noqa: E402
+
+
+def compare(old, new) -> tuple[bool, float]:
+    """(bit-identical?, max relative difference) over data variables and coordinates."""
+    names = set(old.data_vars) | set(old.coords)
+    if names != set(new.data_vars) | set(new.coords):
+        return False, float("inf")
+    same, worst = True, 0.0
+    for v in sorted(names):
+        a, b = old[v].values, new[v].values
+        if a.shape != b.shape:
+            return False, float("inf")
+        if np.array_equal(a, b, equal_nan=a.dtype.kind in "fc"):
+            continue
+        same = False
+        if a.dtype.kind not in "fc":
+            return False, float("inf")
+        scale = np.nanmax(np.abs(a)) if np.any(np.isfinite(a)) else 1.0
+        with np.errstate(invalid="ignore"):
+            worst = max(worst, float(np.nanmax(np.abs(a - b)) / (scale or 1.0)))
+    return same, worst
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("names", nargs="*")
+    ap.add_argument("--profile", default="thesis")
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--rtol", type=float, default=1e-10)
     args = ap.parse_args()
     names = args.names or [s.name for s in datasets.specs()]
+    run = datasets.Run(workers=args.workers, progress=False)
     committed_root = datasets.data_root()
     rows, ok_all = [], True
+    load = os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp:
         total = time.perf_counter()
         for name in names:
             t0 = time.perf_counter()
-            new = datasets.get(name, "thesis", workers=args.workers, recompute=True,
-                               progress=False, root=tmp)
+            new = datasets.get(name, args.profile, run, recompute=True, root=tmp)
             dt = time.perf_counter() - t0
-            old_path = datasets.data_path(name, "thesis", committed_root)
-            if old_path.exists():
-                old = open_checked(old_path)
-                same = all(np.array_equal(old[v].values, new[v].values, equal_nan=True)
-                           for v in old.data_vars) and set(old.data_vars) == set(new.data_vars)
-            else:
-                same = None
-            ok_all &= bool(same)
-            rows.append({"dataset": name, "seconds": round(dt, 2),
-                         "identical_to_committed": same})
-            print(f"{name:20s} {dt:8.1f} s   identical to committed: {same}", flush=True)
+            old_path = datasets.data_path(name, args.profile, committed_root)
+            try:  # legacy: files stamped before the checksum covered attributes compare too
+                same, rel = compare(open_checked(old_path, legacy=True), new)
+            except FileNotFoundError:
+                same, rel = None, None
+            except CorruptDataError as exc:
+                same, rel = f"committed file damaged: {exc}", None
+            ok_all &= same in (None, True) or (rel is not None and rel <= args.rtol)
+            rows.append({"dataset": name, "seconds": round(dt, 2), "identical_to_committed": same,
+                         "max_rel_difference": rel})
+            print(f"{name:22s} {dt:8.1f} s   identical to committed: {same}"
+                  + ("" if rel is None or same else f" (max rel. difference {rel:.2e})"),
+                  flush=True)
         total = time.perf_counter() - total
-    print(f"{'all':20s} {total:8.1f} s   ({args.workers} workers, {os.cpu_count()} cores)")
-    print("wrote " + str(write_result("bench_data", {
-        "workers": args.workers, "total_seconds": round(total, 2), "datasets": rows})))
+    print(f"{'all':22s} {total:8.1f} s   ({args.workers} workers, {os.cpu_count()} cores, "
+          f"load {load[0]:.1f} at the start)")
+    if args.profile == "thesis" and not args.names:
+        print("wrote " + str(write_result("bench_data", {
+            "profile": args.profile, "workers": args.workers, "total_seconds": round(total, 2),
+            "datasets": rows})))
     return 0 if ok_all else 1
 
 

@@ -1,9 +1,21 @@
-"""Throughput of the batched Hertz-chain Verlet kernel against numpy and scipy baselines.
+"""Throughput of the batched Hertz-chain Verlet kernel against numpy and scipy baselines, and
+the machine's ceilings for it (issue 15 target: 3e9 particle-steps/s on 2 cores).
 
 Run as ``python benchmarks/bench_hertz.py``; prints a table and writes
 ``benchmarks/results/bench_hertz.json``. The figure of merit is particle-steps per second
 (N particles advanced by one time step = N particle-steps). For ``solve_ivp``, which chooses its
 own steps, the equivalent count ``N * t_end / dt`` at the Verlet time step is used.
+
+Ceilings (numba, fastmath off as in the kernels, L1-resident arrays of 512 doubles):
+
+* ``sqrt``: ``out[i] = sqrt(x[i])`` -- the kernel takes one square root per particle-step;
+* ``mul_add``: four dependent ``x = x * a + b`` per element, independent across elements
+  (vectorized) -- the floating-point throughput without FMA contraction (fastmath off).
+
+The sqrt-free alternative (issue 15's suggestion) is measured too: the same fused step with
+the square root replaced by a series update of the previous step's ``1/sqrt(delta / Delta)``
+(``series_step`` below; exact to rounding for the small per-step changes), one chain, CPU time,
+beside the production step, and its final state after ``STEPS`` steps against the production's.
 """
 
 from __future__ import annotations
@@ -21,10 +33,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from granwave_core.benchmarks import write_result  # noqa: E402
 from granwave_core.chain.contacts import hertz_overlap, hertz_stiffness  # noqa: E402
-from granwave_core.chain.integrate import hertz_verlet  # noqa: E402
+from granwave_core.chain.integrate import _kick_drift_force, hertz_verlet  # noqa: E402
 
 R, N, STEPS, N_SUB, DT, V0, XI = 64, 512, 20480, 1024, 1.0 / 1024, 0.1, 0.2
 RECORD = [1, 100, 256, 512]
+TARGET_RATE = 3e9  # particle-steps/s on 2 cores (issue 15)
 
 
 @numba.njit(parallel=True, cache=False)
@@ -38,19 +51,120 @@ def _sqrt_probe(x, out, sweeps):
             xr[0] += 1e-20
 
 
-def sqrt_ceiling(workers, sweeps=100_000):
-    """Square roots per second the machine delivers (the kernel needs one per particle-step)."""
+def sqrt_ceiling(workers, sweeps=100_000, clock=time.perf_counter):
+    """Square roots per second the machine delivers (the kernel needs one per particle-step);
+    ``clock=time.process_time`` with one worker: per CPU-second of one core."""
     x = np.ones((64, N))
     out = np.empty_like(x)
     previous = numba.get_num_threads()
     numba.set_num_threads(workers)
     try:
         _sqrt_probe(x[:workers], out[:workers], 10)
-        t0 = time.perf_counter()
+        t0 = clock()
         _sqrt_probe(x[:workers], out[:workers], sweeps)
-        return workers * N * sweeps / (time.perf_counter() - t0)
+        return workers * N * sweeps / (clock() - t0)
     finally:
         numba.set_num_threads(previous)
+
+
+@numba.njit(cache=False)
+def _mul_add_probe(x, a, b, sweeps):
+    for _ in range(sweeps):
+        for i in range(x.size):
+            xi = x[i]
+            x[i] = (((xi * a + b) * a + b) * a + b) * a + b
+
+
+def mul_add_ceiling(sweeps=100_000):
+    """Floating-point operations (a mul or an add) per second of one thread, CPU time."""
+    x = np.full(N, 0.5)
+    _mul_add_probe(x, 0.999, 1e-4, 10)
+    t0 = time.process_time()
+    _mul_add_probe(x, 0.999, 1e-4, sweeps)
+    return 8 * N * sweeps / (time.process_time() - t0)
+
+
+@numba.njit(cache=False)
+def _series_force(r, y):
+    rp = max(r, 0.0)
+    e = 1.0 - rp * y * y
+    y = y + (y * e) * (0.5 + e * (0.375 + e * (0.3125 + e * 0.2734375)))
+    return rp * (rp * y) - 1.0, y, not abs(e) <= 5e-4
+
+
+@numba.njit(cache=False)
+def series_step(u, v, g, y, hb, inv_dlt, dt, second):
+    """The production fused step with forces ``g = r^(3/2) - 1`` (r = delta / Delta) from the
+    series ``1/sqrt(r) = y (1 + e/2 + 3e^2/8 + 5e^3/16 + 35e^4/128)``, ``e = 1 - r y^2``, y the
+    previous step's value (exact to rounding for |e| <= 5e-4); returns the contacts with a
+    larger |e|, which would need a square-root pass (none in this benchmark)."""
+    n = u.size
+    n_bad = 0
+    u_prev = 0.0
+    for i in range(n):
+        w = hb[i] * (g[i] - g[i + 1])
+        vi = (v[i] + w) + second * w
+        ui = u[i] + dt * vi
+        v[i] = vi
+        u[i] = ui
+        g[i], y[i], bad = _series_force(1.0 + (u_prev - ui) * inv_dlt[i], y[i])
+        n_bad += bad
+        u_prev = ui
+    g[n], y[n], bad = _series_force(1.0 + u_prev * inv_dlt[n], y[n])
+    return n_bad + bad
+
+
+@numba.njit(cache=False)
+def _run_series(u, v, g, y, hb, inv_dlt, dt, steps):
+    bad = 0
+    for s in range(steps):
+        bad += series_step(u, v, g, y, hb, inv_dlt, dt, 0.0 if s == 0 else 1.0)
+    return bad
+
+
+@numba.njit(cache=False)
+def _run_sqrt(u, v, g, hb, kap, dlt, fs, dt, steps):
+    for s in range(steps):
+        _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0)
+
+
+def bench_series(m1, steps=STEPS, repeat=3):
+    """CPU-time rates of the production step and the sqrt-free series step on one chain."""
+    kap = hertz_stiffness(m1)
+    dlt = hertz_overlap(kap)
+    fs = kap * dlt * np.sqrt(dlt)
+    hb = 0.5 * DT / m1
+
+    def start():
+        v = np.zeros(m1.size)
+        v[0] = V0
+        return np.zeros(m1.size), v
+
+    rates, ends = {}, {}
+    for name in ("production (sqrt)", "series update"):
+        best = 0.0
+        for _ in range(repeat):
+            u, v = start()
+            if name == "series update":
+                g, y = np.zeros(m1.size + 1), np.ones(m1.size + 1)
+                _run_series(u, v, g, y, hb, 1.0 / dlt, DT, 2)
+                u, v = start()
+                g, y = np.zeros(m1.size + 1), np.ones(m1.size + 1)
+                t0 = time.process_time()
+                bad = _run_series(u, v, g, y, hb, 1.0 / dlt, DT, steps)
+            else:
+                g = np.zeros(m1.size + 1)
+                _run_sqrt(u, v, g, hb, kap, dlt, fs, DT, 2)
+                u, v = start()
+                g = np.zeros(m1.size + 1)
+                t0 = time.process_time()
+                _run_sqrt(u, v, g, hb, kap, dlt, fs, DT, steps)
+            best = max(best, m1.size * steps / (time.process_time() - t0))
+        rates[name], ends[name] = best, u
+    diff = float(np.max(np.abs(ends["series update"] - ends["production (sqrt)"]))
+                 / np.max(np.abs(ends["production (sqrt)"])))
+    return dict(rates_cpu_1_thread=rates, max_rel_difference_u_end=diff,
+                contacts_needing_sqrt=int(bad), steps=steps, N=int(m1.size))
 
 
 def chains(r, n, seed=0):
@@ -138,6 +252,9 @@ def main():
         note="rate counts N * t_end / dt equivalent Verlet particle-steps")
 
     ceiling = {w: sqrt_ceiling(w) for w in sorted({1, numba.config.NUMBA_NUM_THREADS})}
+    flops = mul_add_ceiling()
+    sqrt_cpu = sqrt_ceiling(1, clock=time.process_time)
+    series = bench_series(m[0])
     best = max(v["rate"] for k, v in rows.items() if k.startswith("numba"))
     ratios = {k: best / v["rate"] for k, v in rows.items() if not k.startswith("numba")}
     print(f"{'method':45s} {'particle-steps/s':>18s} {'seconds':>9s}")
@@ -148,11 +265,24 @@ def main():
     for w, c in ceiling.items():
         print(f"sqrt throughput, {w} thread(s): {c:.3e}/s (ceiling: one sqrt per particle-step)")
     print(f"best kernel rate = {best / max(ceiling.values()):.0%} of the sqrt ceiling")
+    print(f"mul/add throughput, 1 thread: {flops:.3e} flop/s (CPU time)")
+    for k, r in series["rates_cpu_1_thread"].items():
+        print(f"one chain, {k:20s}: {r:.3e} particle-steps per CPU second")
+    print(f"series vs production after {series['steps']} steps: max rel difference of u "
+          f"{series['max_rel_difference_u_end']:.1e}")
+    print(f"sqrt per CPU-second of one core: {sqrt_cpu:.3e} -> {2 * sqrt_cpu:.3e} on 2 idle "
+          f"cores, the kernel's ceiling (target {TARGET_RATE:.1e})")
     out = dict(
         benchmark="bench_hertz", R=R, N=N, steps=STEPS, n_sub=N_SUB, dt=DT, v0=V0, xi=XI,
         record=RECORD, results=rows, speedup_vs=ratios, best_kernel_rate=best,
         sqrt_per_second={str(w): c for w, c in ceiling.items()},
-        targets=dict(rate=1.5e9, speedup_vs_numpy=20.0),
+        mul_add_flops_per_second_1_thread=flops, series_experiment=series,
+        ceilings=dict(sqrt_2_threads=2 * sqrt_cpu, sqrt_cpu_1_core=sqrt_cpu,
+                      note="one square root per particle-step: the kernel cannot exceed the "
+                           "sqrt throughput (2 x per CPU-second of one core: an idle 2-core "
+                           "machine); the sqrt-free series step is latency-bound"),
+        targets=dict(rate=TARGET_RATE, speedup_vs_numpy=20.0),
+        passes=bool(best >= TARGET_RATE),
     )
     print(f"wrote {write_result('bench_hertz', out)}")
 

@@ -103,3 +103,12 @@ def particles(name: str, p, n: int) -> np.ndarray:
         bad = arr[(arr < 1) | (arr > n)][0]
         raise ValueError(f"{name} must lie in 1..{n} (1-based particle numbers), got {int(bad)}")
     return arr.astype(np.int64) - 1
+
+
+def check_bytes(what: str, need: int, max_bytes) -> None:
+    """Refuse (ValueError) an allocation of ``need`` bytes above ``max_bytes`` (validated),
+    naming the estimate and how to allow it."""
+    limit = finite_scalar("max_bytes", max_bytes, lo=0.0, lo_open=True)
+    if need > limit:
+        raise ValueError(f"{what} would need {need:,} bytes ({need / 2**30:.3g} GiB), more than "
+                         f"max_bytes = {limit:,.0f}; pass a larger max_bytes= to allow it")

@@ -12,7 +12,7 @@ import os
 from pathlib import Path
 
 __all__ = ["KERNEL_BENCHMARKS", "BASELINES", "results_dir", "load", "kernel_rows",
-           "dataset_file_times", "machine", "write_result"]
+           "target_rows", "dataset_file_times", "machine", "write_result"]
 
 # benchmark file stem -> what it measures (the page lists every one, measured or not)
 KERNEL_BENCHMARKS = {
@@ -115,6 +115,8 @@ def kernel_rows(name: str, res: dict | None) -> list[dict]:
                 for base, ratio in res.get("speedup_vs", {}).items()]
     if name == "bench_ch4_spectral" and "vdos" in res and "vaf" in res:
         return _ch4_spectral_rows(name, res)
+    if name == "bench_ch2" and "cases" in res:
+        return _ch2_rows(name, res)
     if isinstance(res.get("results"), dict):  # sections of runs, e.g. bench_ch4_packing
         rows = []
         for section, runs in res["results"].items():
@@ -130,13 +132,31 @@ def kernel_rows(name: str, res: dict | None) -> list[dict]:
     return [_flat_row(name, res.get("benchmark", what), res)]
 
 
+def _ch2_rows(name: str, res: dict) -> list[dict]:
+    """bench_ch2 (issue 15): the ensemble against the previous synthesis (same run, 2 workers,
+    scaled to 10000 realizations) and one realization against the dense baseline (CPU)."""
+    rows = []
+    for case, c in res["cases"].items():
+        rows.append({"benchmark": name, "kernel": f"10000-realization ensemble, {case}",
+                     "baseline": "previous synthesis (before issue 15)",
+                     "ours_s": c["ours_projected_10000_seconds"],
+                     "baseline_s": c["previous_projected_10000_seconds"],
+                     "ratio": c["speedup_vs_previous"]})
+        rows.append({"benchmark": name, "kernel": f"one realization (CPU), {case}",
+                     "baseline": BASELINES[name],
+                     "ours_s": c["ours_cpu_seconds_per_realization"],
+                     "baseline_s": c["baseline_cpu_seconds_per_realization"],
+                     "ratio": c["speedup_vs_baseline_cpu"]})
+    return rows
+
+
 def _ch4_spectral_rows(name: str, res: dict) -> list[dict]:
     """KPM vDOS against dense eigvalsh, Chebyshev VAF against Verlet (bench_ch4_spectral)."""
     vdos, vaf = res["vdos"], res["vaf"]
-    kpm = next((k for k in vdos["kpm"] if (k.get("n_moments"), k.get("n_vectors")) == (256, 8)),
+    kpm = next((k for k in vdos["kpm"] if (k.get("n_moments"), k.get("n_vectors")) == (1024, 16)),
                vdos["kpm"][0])
-    dense = next((c for c in vdos["per_config"] if c.get("seed") == kpm.get("seed")),
-                 vdos["per_config"][0])
+    dense = next((c for c in vdos["per_config"] if c.get("seed") == kpm.get("seed")
+                  and c.get("rho") == kpm.get("rho")), vdos["per_config"][0])
     rows = [{"benchmark": name,
              "kernel": f"KPM vDOS ({kpm['n_moments']} moments, {kpm['n_vectors']} vectors, "
                        f"N = {vdos['N']})",
@@ -146,6 +166,65 @@ def _ch4_spectral_rows(name: str, res: dict) -> list[dict]:
         rows.append({"benchmark": name, "kernel": f"Chebyshev VAF (N = {vaf['N']})",
                      "baseline": f"Verlet, dt = {dt}", "ours_s": vaf["chebyshev_seconds"],
                      "baseline_s": run["seconds"], "ratio": run.get("cost_ratio")})
+    return rows
+
+
+def target_rows(results: dict) -> list[dict]:
+    """The issue 15 targets: ``{target, goal, measured, current, passes, note}`` per target,
+    ``measured`` and ``current`` (the code before issue 15) from the same run of one benchmark
+    (``results``: file stem -> parsed JSON or None); a missing file is not yet measured."""
+    rows = []
+    hz = results.get("bench_hertz")
+    if hz:
+        rate = hz["best_kernel_rate"]
+        series = hz.get("series_experiment", {}).get("rates_cpu_1_thread", {})
+        rows.append(dict(
+            target="Hertz chain, particle-steps/s (2 cores)", goal=f"{hz['targets']['rate']:.2g}",
+            measured=f"{rate:.3g}", current=f"{rate:.3g} (kernel unchanged)",
+            passes=bool(rate >= hz["targets"]["rate"]),
+            note=(f"ceiling: sqrt throughput {hz['ceilings']['sqrt_2_threads']:.3g}/s on 2 idle "
+                  "cores; one chain per CPU-second: " + ", ".join(
+                      f"{k} {v:.3g}" for k, v in series.items())) if "ceilings" in hz else ""))
+    ch2 = results.get("bench_ch2")
+    if ch2 and "cases" in ch2:
+        est = ch2.get("ours_cpu_estimate_seconds")
+        rows.append(dict(
+            target="Ch. 2 picking ensemble, 10000 realizations (2 workers)",
+            goal=f"<= {ch2['target']['seconds']:.0f} s",
+            measured=f"{ch2['ours_seconds']:.1f} s wall"
+                     + (f"; {est:.1f} s CPU / 2 cores" if est else ""),
+            current=f"{ch2['previous_seconds']:.1f} s wall"
+                    + (f"; {ch2['previous_cpu_estimate_seconds']:.1f} s CPU / 2 cores"
+                       if est else ""),
+            passes=bool(ch2["ours_seconds"] <= ch2["target"]["seconds"]),
+            note="worst xi; " + ", ".join(
+                f"{k}: max rel. difference {c['max_rel_difference_vs_previous']:.1e}"
+                for k, c in ch2["cases"].items())))
+    sp = results.get("bench_ch4_spectral")
+    vd = (sp or {}).get("vdos", {})
+    if vd.get("mean") and "target" in vd:
+        rhos = [f"rho={r:g}" for r in vd["rhos"]]
+        best = [m for m in vd["mean"] if m["passes"]] or vd["mean"]
+        m = min(best, key=lambda m: max(m[r]["l1_of_mean"] for r in rhos))
+        cur = next((x for x in vd["mean"] if (x["n_moments"], x["n_vectors"]) == (1024, 8)), None)
+
+        def fmt(x):
+            return (f"{x['n_moments']} x {x['n_vectors']}: L1 "
+                    + "/".join(f"{x[r]['l1_of_mean']:.3f}" for r in rhos)
+                    + ", " + "/".join(f"{x[r]['speedup']:.0f}x" for r in rhos))
+        rows.append(dict(
+            target=f"vDOS, mean of {m['configurations']} packings, rho = "
+                   + " and ".join(f"{r:g}" for r in vd["rhos"]),
+            goal=f"L1 <= {vd['target']['l1_of_mean']}, >= {vd['target']['speedup']:.0f}x dense",
+            measured=fmt(m),
+            current=fmt(cur) + " (as ch4_vdos)" if cur else "1024 x 8 (as ch4_vdos) not run",
+            passes=bool(m["passes"]), note=""))
+    data = results.get("bench_data")
+    rows.append(dict(target="whole thesis regenerated (bench_data.py, 2 workers)",
+                     goal="<= 30 min", measured=(f"{data['total_seconds'] / 60:.1f} min"
+                                                 if data else "not yet measured"),
+                     current="-", passes=bool(data and data["total_seconds"] <= 1800),
+                     note=""))
     return rows
 
 

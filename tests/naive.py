@@ -7,7 +7,9 @@ the fast implementations in granwave_core against them.
 import numpy as np
 import scipy.linalg
 
+from granwave_core._numba import njit
 from granwave_core.chain.contacts import spring_constants
+from granwave_core.chain.modes import eigenmodes
 
 # ---------------------------------------------------------------------------------------------
 # chain linear (granwave_core.chain.modes, spectral, picking; Eqs 2.17-2.43, 3.11-3.25)
@@ -66,6 +68,56 @@ def naive_impulse_full(masses, v0, t, source=1):
     u = S @ (a[:, None] * np.sin(x))
     v = S @ ((a * omega)[:, None] * np.cos(x))
     return u, v
+
+
+# the previous production synthesis (until issue 15): exact angle addition, two trig calls per
+# block of 64 samples and mode, every mode, full sign-fixed eigenvectors; benchmarks/bench_ch2.py
+# times it beside impulse_fields and tests/test_modes.py checks that the two agree
+
+
+@njit
+def exact_cos_sin_fill(omega, t0, dt, block, C, Sn):
+    """Fill ``C[j, m] = cos(omega_j (t0 + m dt))`` and ``Sn[j, m] = sin(...)`` by exact angle
+    addition: t = t_b + r dt with block starts t_b = t0 + b*block*dt. Each entry costs two
+    products and one sum of exactly evaluated cos/sin, so rounding errors do not accumulate.
+    ``C`` or ``Sn`` may have zero rows (not wanted)."""
+    n_t = max(C.shape[1], Sn.shape[1])
+    want_c = C.shape[0] > 0
+    want_s = Sn.shape[0] > 0
+    cr = np.empty(block)
+    sr = np.empty(block)
+    for j in range(omega.size):
+        w = omega[j]
+        for r in range(block):
+            cr[r] = np.cos(w * (r * dt))
+            sr[r] = np.sin(w * (r * dt))
+        for start in range(0, n_t, block):
+            a = w * (t0 + start * dt)
+            ca = np.cos(a)
+            sa = np.sin(a)
+            cnt = min(block, n_t - start)
+            if want_c:
+                for r in range(cnt):
+                    C[j, start + r] = ca * cr[r] - sa * sr[r]
+            if want_s:
+                for r in range(cnt):
+                    Sn[j, start + r] = sa * cr[r] + ca * sr[r]
+
+
+def table_impulse_u(masses, v0, t, particles, chunk=1024):
+    """u at ``particles`` (1-based) after an impulse v0 on particle 1 (Eq 2.31), uniform t."""
+    b = np.asarray(masses, dtype=float)
+    omega, S = eigenmodes(b)
+    a = S[np.asarray(particles) - 1] * ((S[0] * (b[0] * v0)) / omega)
+    dt = (t[-1] - t[0]) / (t.size - 1)
+    u = np.zeros((a.shape[0], t.size))
+    C, Sn = np.empty((0, chunk)), np.empty((omega.size, chunk))
+    for start in range(0, t.size, chunk):
+        stop = min(start + chunk, t.size)
+        exact_cos_sin_fill(omega, t[0] + start * dt, dt, 64, C[:, :stop - start],
+                           Sn[:, :stop - start])
+        u[:, start:stop] += a @ Sn[:, :stop - start]
+    return u
 
 
 def naive_participation_ratio(S):

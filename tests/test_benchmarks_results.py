@@ -77,3 +77,36 @@ def test_ch4_spectral_rows():
     kpm, vaf = gb.kernel_rows("bench_ch4_spectral", res)
     assert (kpm["ours_s"], kpm["baseline_s"], kpm["ratio"]) == (0.5, 10.0, 20.0)
     assert vaf["baseline"] == "Verlet, dt = 0.01" and vaf["ratio"] == 3.0
+
+
+def test_target_rows_pass_and_fail():
+    res = {
+        "bench_hertz": {"best_kernel_rate": 1.5e9, "targets": {"rate": 3e9},
+                        "ceilings": {"sqrt_2_threads": 2.6e9},
+                        "series_experiment": {"rates_cpu_1_thread": {"series": 6e8}}},
+        "bench_ch2": {"ours_seconds": 25.0, "previous_seconds": 50.0,
+                      "target": {"seconds": 30.0},
+                      "cases": {"xi=0.5": {"max_rel_difference_vs_previous": 1e-14}}},
+        "bench_ch4_spectral": {"vdos": {
+            "rhos": [0.0, 1.0], "target": {"l1_of_mean": 0.02, "speedup": 20.0},
+            "mean": [{"n_moments": m, "n_vectors": v, "configurations": 10, "passes": ok,
+                      "rho=0": {"l1_of_mean": l1, "speedup": 30.0},
+                      "rho=1": {"l1_of_mean": l1, "speedup": 30.0}}
+                     for m, v, ok, l1 in ((512, 16, True, 0.01), (1024, 8, False, 0.03))]}},
+        "bench_data": None,
+    }
+    hertz, ch2, vd, data = gb.target_rows(res)
+    assert not hertz["passes"] and "2.6e+09/s on 2 idle cores" in hertz["note"]
+    assert ch2["passes"] and ch2["measured"].startswith("25.0 s")
+    assert vd["passes"] and vd["measured"].startswith("512 x 16")
+    assert vd["current"].startswith("1024 x 8: L1 0.030/0.030")
+    assert not data["passes"] and data["measured"] == "not yet measured"
+
+
+def test_ch2_rows_per_case():
+    case = {"ours_projected_10000_seconds": 20.0, "previous_projected_10000_seconds": 40.0,
+            "speedup_vs_previous": 2.0, "ours_cpu_seconds_per_realization": 0.005,
+            "baseline_cpu_seconds_per_realization": 0.1, "speedup_vs_baseline_cpu": 20.0}
+    ens, one = gb.kernel_rows("bench_ch2", {"cases": {"xi=0.5": case}})
+    assert (ens["ours_s"], ens["baseline_s"], ens["ratio"]) == (20.0, 40.0, 2.0)
+    assert one["baseline"] == gb.BASELINES["bench_ch2"] and one["ratio"] == 20.0

@@ -63,7 +63,8 @@ def test_kernel_matches_naive_twin(form):
 
 def test_recording_subset_and_substeps():
     b = masses(16, 0.2, 3)
-    ds = hertz_impulse(b, 0.05, np.arange(11) * 0.5, dt=0.03, particles=[1, 5, 16], source=3)
+    ds = hertz_impulse(b, 0.05, np.arange(11) * 0.5, dt=0.03, particles=[1, 5, 16], source=3,
+                       fit_dt=True)
     n_sub = int(np.ceil(0.5 / 0.03))
     assert ds.attrs["n_sub"] == n_sub and ds.attrs["dt"] == pytest.approx(0.5 / n_sub, rel=1e-15)
     assert ds.attrs["dt_requested"] == 0.03 and ds.attrs["source"] == 3

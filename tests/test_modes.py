@@ -7,6 +7,7 @@ from scipy.special import jv
 from granwave_core.chain import (
     cos_sin_table,
     eigenmodes,
+    impulse_fields,
     impulse_response,
     modal_coefficients,
     ordered_chain_modes,
@@ -15,11 +16,13 @@ from granwave_core.chain import (
     synthesize,
 )
 from naive import (
+    exact_cos_sin_fill,
     naive_eig_A,
     naive_eigenmodes,
     naive_impulse_full,
     naive_synthesize,
     stiffness_matrix,
+    table_impulse_u,
 )
 
 T256 = np.linspace(0.0, 256.0, 8192)  # the thesis's output grid (dt = 256/8191 = 0.0312)
@@ -104,6 +107,52 @@ def test_cos_sin_table_vs_numpy():
         np.testing.assert_allclose(S, np.sin(x), atol=1e-12)
 
 
+def test_cos_sin_recurrence_as_accurate_as_exact_trig():
+    """The rotation recurrences add at most 4e-14 to the error of exact trig per sample (the
+    previous tables, tests/naive.py), which is dominated by the rounding of omega t itself;
+    against a long-double reference, also over many re-seeds."""
+    omega = np.sort(np.random.default_rng(5).uniform(0.005, 4.0, 64))
+    for t in (T256, np.linspace(0.0, 4096.0, 2**17 + 1)):
+        dt = (t[-1] - t[0]) / (t.size - 1)
+        C, S = cos_sin_table(omega, t)
+        x = np.outer(omega.astype(np.longdouble),
+                     t[0] + np.arange(t.size, dtype=np.longdouble) * np.longdouble(dt))
+        C_old, S_old = np.empty((64, t.size)), np.empty((64, t.size))
+        exact_cos_sin_fill(omega, t[0], dt, 64, C_old, S_old)
+        for new, old, exact in ((C, C_old, np.cos(x)), (S, S_old, np.sin(x))):
+            assert np.max(np.abs(new - exact)) <= np.max(np.abs(old - exact)) + 4e-14
+
+
+@pytest.mark.parametrize("xi", [0.0, 0.35, 0.8])
+def test_impulse_fields_match_previous_synthesis(xi):
+    """Issue 15: eigenvector rows only, recurrence tables and dropped negligible modes give the
+    Chapter 2 traces within 1e-13 of each particle's peak of the previous synthesis (exact
+    angle-addition tables, every mode), which tests/naive.py keeps."""
+    b = sample_masses(256, xi, rng=11, scale=True)
+    p = [1, 130, 157, 247, 256]
+    u = impulse_fields(b, 0.05, T256, particles=p, velocity=False)[0]
+    ref = table_impulse_u(b, 0.05, T256, p)
+    assert np.all(np.max(np.abs(u - ref), axis=1) < 1e-13 * np.max(np.abs(ref), axis=1))
+
+
+def test_dropped_modes_within_their_bound():
+    """A strongly disordered chain: modes localized far from both the source and the recorded
+    particle are left out, and u moves by less than the stated bound
+    (1e-16 sum_j |a_pj| for every particle)."""
+    b = sample_masses(256, 0.8, rng=12, scale=True)
+    omega, S = eigenmodes(b)
+    p = [40, 200]
+    a = S[np.array(p) - 1] * (S[0] * b[0] * 0.05 / omega)
+    size = np.abs(a)
+    dropped = ~np.any(size > 1e-16 / 256 * size.sum(axis=1, keepdims=True), axis=0)
+    assert dropped.sum() > 50                      # the test exercises the pruning
+    t = np.linspace(0.0, 300.0, 3001)
+    u = impulse_fields(b, 0.05, t, particles=p, velocity=False)[0]
+    ref = naive_synthesize(omega, S, np.zeros(256), S[0] * b[0] * 0.05, t, p)[0]
+    bound = 1e-16 * size.sum(axis=1) + 1e-14 * np.max(np.abs(ref), axis=1)  # + table rounding
+    assert np.all(np.max(np.abs(u - ref), axis=1) < bound)
+
+
 def test_synthesize_vs_naive():
     b = sample_masses(80, 0.35, rng=7)
     omega, S = eigenmodes(b)
@@ -118,8 +167,6 @@ def test_synthesize_vs_naive():
     u_only, none = synthesize(omega, S, z0, w0, t, p, velocity=False)
     assert none is None
     np.testing.assert_array_equal(u_only, u)
-    u32, _ = synthesize(omega, S, z0, w0, t, p, dtype=np.float32)
-    np.testing.assert_allclose(u32, u_ref, atol=1e-4)
     # initial conditions are reproduced
     ua, va = synthesize(omega, S, z0, w0, np.array([0.0, 1.0]))
     np.testing.assert_allclose(ua[:, 0], S @ z0, atol=1e-12)

@@ -156,7 +156,8 @@ def energy_moments(te):
 
 
 def wavenumber_grid(n):
-    """Folded wavenumbers ``k_m = 2 pi m / N``, m = 0 .. N // 2 (in [0, pi])."""
+    """Folded wavenumbers ``k_m = 2 pi m / N``, m = 0 .. N // 2 (in [0, pi]), of the DFT of
+    Eqs 3.36-3.37 (module docstring: the pair m, N - m folded into one k_m)."""
     n = V.positive_int("n", n)
     return 2.0 * np.pi * np.arange(n // 2 + 1) / n
 
@@ -199,7 +200,8 @@ def wavenumber_energy(masses, u, v, stiffness="hertz", fold=True):
 
 
 def bin_index(k, n_bins=N_BINS, width=BIN_WIDTH):
-    """0-based bin of each wavenumber: bin r (1-based) holds [(r - 1) w, r w); k = pi -> last."""
+    """0-based bin of each wavenumber: bin r (1-based) holds [(r - 1) w, r w); k = pi -> last
+    (the bins of Eq 3.39, width pi/32, Sect. 3.4.2)."""
     k = np.asarray(k, dtype=float)
     return np.clip(np.floor(k / width + 1e-12).astype(int), 0, n_bins - 1)
 

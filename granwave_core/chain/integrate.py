@@ -33,6 +33,7 @@ Implementation notes
 from __future__ import annotations
 
 import math
+import warnings
 from typing import NamedTuple
 
 import numba
@@ -42,12 +43,16 @@ import xarray as xr
 from granwave_core import _validate as V
 from granwave_core._numba import njit, parallel_njit, prange
 from granwave_core.chain.contacts import hertz_overlap, hertz_stiffness, linearized_stiffness
+from granwave_core.chain.modes import MAX_BYTES, _single_source
 
 __all__ = ["ContactOpenedError", "VerletResult", "hertz_impulse", "hertz_verlet", "max_stable_dt"]
 
 #: ``dt * omega_bound`` must stay below this (velocity Verlet is stable for ``dt omega < 2``;
 #: the margin covers the stiffening of the Hertz contact at large compression).
 STABILITY_FRACTION = 0.5
+#: Default limit of the time steps of one call (a few minutes for a 512-particle chain);
+#: ``max_steps=`` overrides it (``max_bytes=``, default 4 GiB, bounds the recorded arrays).
+MAX_STEPS = 200_000_000
 
 
 class ContactOpenedError(RuntimeError):
@@ -319,8 +324,16 @@ def _state(name, x, shape):
         ) from None
 
 
+def _check_steps(n_steps, max_steps, how):
+    limit = V.finite_scalar("max_steps", max_steps, lo=0.0, lo_open=True)
+    if n_steps > limit:
+        raise ValueError(f"the run would take {n_steps:.4g} time steps ({how}), more than "
+                         f"max_steps = {limit:.4g}; use a larger dt or pass max_steps=")
+
+
 def hertz_verlet(masses, u0, v0, dt, n_steps, n_sub, record=None, *, form="B7",
-                 allow_opening=False, unsafe_dt=False, workers=None) -> VerletResult:
+                 allow_opening=False, unsafe_dt=False, workers=None, max_steps=MAX_STEPS,
+                 max_bytes=MAX_BYTES) -> VerletResult:
     """Integrate the nonlinear Hertz chain (Eq 3.5 / 5.3) from a given state by velocity Verlet.
 
     Parameters
@@ -337,6 +350,8 @@ def hertz_verlet(masses, u0, v0, dt, n_steps, n_sub, record=None, *, form="B7",
         ``delta >= 0``), e.g. for sonic-vacuum runs.
     unsafe_dt : skip the stability guard ``dt <= max_stable_dt(masses, form)``.
     workers : numba threads for this call (default: all).
+    max_steps : refuse (ValueError, before running) more than this many steps (default 2e8).
+    max_bytes : refuse recorded arrays ``u, v, energy`` larger than this (default 4 GiB).
 
     Returns
     -------
@@ -352,9 +367,12 @@ def hertz_verlet(masses, u0, v0, dt, n_steps, n_sub, record=None, *, form="B7",
     n_steps = V.positive_int("n_steps", n_steps, 0)
     if n_steps % n_sub:
         raise ValueError(f"n_steps must be a multiple of n_sub = {n_sub}, got {n_steps}")
+    _check_steps(n_steps, max_steps, f"n_steps = {n_steps}")
     u0 = _state("u0", u0, m.shape).reshape(n_real, n)
     v0 = _state("v0", v0, m.shape).reshape(n_real, n)
     rec = np.arange(n) if record is None else V.particles("record", record, n)
+    V.check_bytes(f"recording {rec.size} particles of {n_real} chains at {n_steps // n_sub + 1} "
+                "times", 8 * n_real * (2 * rec.size + 1) * (n_steps // n_sub + 1), max_bytes)
     if not unsafe_dt:
         dt_max = STABILITY_FRACTION / _omega_bound(m2, form)
         if dt > dt_max:
@@ -434,8 +452,34 @@ def _output_step(t) -> float:
     return dt_out
 
 
+def _substeps(dt, dt_out, n_t, fit_dt, max_steps):
+    """Steps per output interval for a requested ``dt``: ``dt_out / dt`` if that is an integer
+    (within 1e-9), else (the step does not fit the grid) ``ceil(dt_out / dt)``, i.e. the largest
+    step ``dt_out / n_sub`` below ``dt``, if ``fit_dt`` allows it (None: with a warning)."""
+    with np.errstate(over="ignore"):
+        x = dt_out / dt                     # inf for a subnormal dt: refused just below
+    _check_steps(x * (n_t - 1), max_steps, f"{n_t - 1} output intervals of {dt_out:.6g} at "
+                 f"dt = {dt:.6g}")
+    n_fit = max(round(x), 1)
+    if abs(x - n_fit) <= 1e-9 * n_fit:
+        return n_fit
+    n_sub = math.ceil(x)
+    nearest = (f"the output spacing {dt_out:.10g} is not a multiple of dt = {dt!r}; nearest "
+               f"steps that fit: {dt_out / n_sub:.10g} ({n_sub} per output interval) and "
+               f"{dt_out / (n_sub - 1):.10g} ({n_sub - 1})" if n_sub > 1 else
+               f"dt = {dt!r} is larger than the output spacing {dt_out:.10g}, which fits")
+    if fit_dt is False:
+        raise ValueError(f"dt must fit the output grid: {nearest}; pass one of them or "
+                         "fit_dt=True")
+    if fit_dt is None:
+        warnings.warn(f"hertz_impulse: {nearest}; using dt = {dt_out / n_sub:.10g} (pass that "
+                      "dt, or fit_dt=True to accept the change)", stacklevel=3)
+    return n_sub
+
+
 def hertz_impulse(masses, v0, t, *, dt, particles=None, source=1, form="B7",
-                  allow_opening=False, unsafe_dt=False, workers=None) -> xr.Dataset:
+                  allow_opening=False, unsafe_dt=False, workers=None, fit_dt=None,
+                  max_steps=MAX_STEPS, max_bytes=MAX_BYTES) -> xr.Dataset:
     """Impulse response of the nonlinear Hertz chain (Eq 3.5 / 5.3 with Eqs 2.12-2.13 / B.7-B.8).
 
     Initial condition Eq 2.28: ``u = 0``, ``v = 0`` except ``v_source(0) = v0``. Integrated with
@@ -446,11 +490,16 @@ def hertz_impulse(masses, v0, t, *, dt, particles=None, source=1, form="B7",
     masses : (N,) one chain, or (R, N) a batch of R chains.
     v0 : impulse velocity given to particle ``source``.
     t : output times, a uniform grid starting at 0.
-    dt : requested time step; the step used is ``dt_eff = dt_out / ceil(dt_out / dt)`` (dt_out
-        the output spacing) so that every output time is a step.
+    dt : time step. Used as given when the output spacing ``dt_out`` is a multiple of it
+        (within 1e-9 relative). Otherwise every output time could not be a step, and
+        ``fit_dt`` decides: False refuses (ValueError naming the nearest steps that fit),
+        True uses ``dt_eff = dt_out / ceil(dt_out / dt)`` (the largest step below dt that fits),
+        None (default) does the same with a warning naming both steps.
     particles : 1-based particles to record (default: all).
     source : 1-based particle receiving the impulse.
-    form, allow_opening, unsafe_dt, workers : see :func:`hertz_verlet`.
+    form, allow_opening, unsafe_dt, workers, max_bytes : see :func:`hertz_verlet`.
+    max_steps : refuse (ValueError, before running) a ``dt`` that needs more steps than this to
+        reach ``t[-1]`` (default 2e8).
 
     Returns
     -------
@@ -469,15 +518,18 @@ def hertz_impulse(masses, v0, t, *, dt, particles=None, source=1, form="B7",
     dt = V.finite_scalar("dt", dt, lo=0.0, lo_open=True)
     t = np.asarray(t, dtype=float)
     dt_out = _output_step(t)
-    src = int(V.particles("source", source, n)[0])
+    src = _single_source(source, n)
     if particles is not None:  # checked here so that an error names this function's argument
         particles = V.particles("particles", particles, n) + 1
-    n_sub = int(math.ceil(dt_out / dt * (1 - 1e-12)))
+    if fit_dt not in (None, True, False):
+        raise ValueError(f"fit_dt must be None, True or False, got {fit_dt!r}")
+    n_sub = _substeps(dt, dt_out, t.size, fit_dt, max_steps)
     dt_eff = dt_out / n_sub
     vel = np.zeros(m.shape)
     vel[..., src] = v0
     res = hertz_verlet(m, 0.0, vel, dt_eff, n_sub * (t.size - 1), n_sub, particles, form=form,
-                       allow_opening=allow_opening, unsafe_dt=unsafe_dt, workers=workers)
+                       allow_opening=allow_opening, unsafe_dt=unsafe_dt, workers=workers,
+                       max_steps=max_steps, max_bytes=max_bytes)
     dims = ("particle", "time") if m.ndim == 1 else ("realization", "particle", "time")
     coords = {"particle": res.particles, "time": t}
     if m.ndim == 2:

@@ -33,6 +33,9 @@ from granwave_core import _validate as V
 
 DISTRIBUTIONS = ("normal", "uniform", "binary")
 SQRT3 = math.sqrt(3.0)
+#: Largest xi of normal masses: ``1 + xi z`` and the mean of a chain stay finite for every
+#: variate z the generator can return (|z| < 40) and any chain that fits in memory.
+XI_MAX_NORMAL = 1e100
 
 
 def _generator(rng) -> np.random.Generator:
@@ -50,6 +53,9 @@ def _generator(rng) -> np.random.Generator:
 def _check_xi(xi, distribution):
     xi = V.finite_scalar("xi", xi, lo=0.0)
     V.choice("distribution", distribution, DISTRIBUTIONS)
+    if distribution == "normal" and xi > XI_MAX_NORMAL:
+        raise ValueError(f"normal masses need 0 <= xi <= {XI_MAX_NORMAL:g} for finite masses, "
+                         f"got {xi!r}")
     if distribution == "uniform" and 1.0 - SQRT3 * xi <= 0.0:
         raise ValueError(
             "uniform masses need xi < 1/sqrt(3) = 0.5774 for positive masses, "
@@ -140,7 +146,7 @@ def truncated_normal_moments(xi, n_max=5) -> np.ndarray:
     """
     xi = V.finite_scalar("xi", xi, lo=0.0)
     n_max = V.positive_int("n_max", n_max)
-    return _normal_moments(xi, n_max, truncated=True)
+    return _finite_moments(lambda: _normal_moments(xi, n_max, truncated=True), xi, n_max)
 
 
 def distribution_moments(xi, distribution, n_max=5, truncated=True) -> np.ndarray:
@@ -163,15 +169,32 @@ def distribution_moments(xi, distribution, n_max=5, truncated=True) -> np.ndarra
     """
     xi = _check_xi(xi, distribution)
     n_max = V.positive_int("n_max", n_max)
+    return _finite_moments(lambda: _moments(xi, distribution, n_max, bool(truncated)), xi, n_max)
+
+
+def _moments(xi, distribution, n_max, truncated):
     n = np.arange(1, n_max + 1, dtype=float)
     if distribution == "normal":
-        return _normal_moments(xi, n_max, truncated=bool(truncated))
+        return _normal_moments(xi, n_max, truncated=truncated)
     if distribution == "binary":
         return 0.5 * ((1.0 + xi) ** n + (1.0 - xi) ** n)
     a = SQRT3 * xi
     if a == 0.0:
         return np.ones(n_max)
     return ((1.0 + a) ** (n + 1) - (1.0 - a) ** (n + 1)) / (2.0 * a * (n + 1))
+
+
+def _finite_moments(compute, xi, n_max):
+    """``compute()``, refused (ValueError) where the moments overflow."""
+    with np.errstate(over="ignore"):
+        try:
+            m = compute()
+        except OverflowError:
+            m = np.array([np.inf])
+    if not np.all(np.isfinite(m)):
+        raise ValueError(f"moments E[b^n], n = 1..{n_max}, overflow at xi = {xi!r}: expected "
+                         "finite values; lower xi or n_max")
+    return m
 
 
 class SampleMoments(NamedTuple):

@@ -52,7 +52,8 @@ def _through_origin(t, y):
 
 
 def fit_procedure1(t, e, agitated, n_steps=80):
-    """Procedure 1 on one ensemble-mean response.
+    """Procedure 1 of Sect. 3.3.2 on one ensemble-mean response (the Q of Fig 3.15): fits
+    ``ê_r = 1 - Q_RR t`` and ``ê_s = Q_rs t`` to the first ``n_steps`` samples.
 
     Parameters
     ----------
@@ -90,8 +91,8 @@ def _rise(t, x2, y2):
 
 
 def fit_procedure2_decay(t, e, decay_form="printed"):
-    """Fit ``exp(-x1 t) + y1`` (printed) or ``(1 - y1) exp(-x1 t) + y1``; returns
-    ``(x1, y1), (se_x1, se_y1)`` (NaN on failure)."""
+    """Procedure 2 of Sect. 3.3.2 for the agitated bin: fit ``exp(-x1 t) + y1`` (printed) or
+    ``(1 - y1) exp(-x1 t) + y1``; returns ``(x1, y1), (se_x1, se_y1)`` (NaN on failure)."""
     f = _decay_printed if decay_form == "printed" else _decay_consistent
     t = np.asarray(t, float)
     e = np.asarray(e, float)
@@ -107,7 +108,8 @@ def fit_procedure2_decay(t, e, decay_form="printed"):
 
 
 def fit_procedure2_rise(t, e):
-    """Fit ``x2 (1 - exp(-t / y2))``; returns ``(x2, y2), (se_x2, se_y2)`` (NaN on failure)."""
+    """Procedure 2 of Sect. 3.3.2 for a receiving bin: fit ``x2 (1 - exp(-t / y2))``; returns
+    ``(x2, y2), (se_x2, se_y2)`` (NaN on failure)."""
     t = np.asarray(t, float)
     e = np.asarray(e, float)
     x2_0 = max(float(np.mean(e[-max(t.size // 5, 1):])), 1e-8)
@@ -122,8 +124,8 @@ def fit_procedure2_rise(t, e):
 
 
 def procedure2_column(t, e, agitated, decay_form="printed"):
-    """Column Q[:, r] from Procedure 2 plus the fit parameters (B, 2) (x1, y1 in the agitated
-    row, x2, y2 elsewhere)."""
+    """Column Q[:, r] from Procedure 2 of Sect. 3.3.2 (the Q of Fig 3.17) plus the fit
+    parameters (B, 2) (x1, y1 in the agitated row, x2, y2 elsewhere)."""
     e = np.asarray(e, float)
     q = np.empty(e.shape[0])
     par = np.empty((e.shape[0], 2))
@@ -182,7 +184,8 @@ def q_matrices(e_fine, t_fine, modes, n, step, n_steps=80, t_fit2=40.0, decay_fo
 
 
 def assemble_q(columns: dict, n_bins: int):
-    """Q (B, B) from ``{agitated bin r: column (B,)}``; bins without a column stay NaN."""
+    """The transfer matrix Q of Eq 3.42, (B, B), from ``{agitated bin r: column (B,)}``; bins
+    without a column stay NaN."""
     q = np.full((n_bins, n_bins), np.nan)
     for r, col in columns.items():
         q[:, r] = col
@@ -208,7 +211,8 @@ def integrate_master(q, e0, t):
 
 def master_distance(pred, sim, bins=None):
     """RMS over time of pred - sim for the given bins (all bins if None): (per-bin RMS,
-    RMS over all selected bins and times)."""
+    RMS over all selected bins and times). Measures how well the master equation (Eq 3.42)
+    predicts the simulated binned energies (Fig 3.18)."""
     pred = np.asarray(pred, float)
     sim = np.asarray(sim, float)
     if bins is not None:

@@ -29,23 +29,31 @@ from granwave_core.chain.contacts import spring_constants
 
 _SIGN_TOL = 1e-8
 _BLOCK = 64  # block length of the angle-addition cos/sin tables
+_RESEED = 16  # blocks between exact seeds of the block-start recurrence
 _CHUNK = 1024  # time samples per BLAS product in synthesize
+_DROP = 1e-16  # relative size below which a mode is left out of a synthesis (_synthesize)
+#: Default memory limit of one call (``max_bytes=`` overrides it): the dense eigenvectors of a
+#: chain of about 15900 particles.
+MAX_BYTES = 4 * 2**30
 
 
 def _fix_signs(S: np.ndarray) -> np.ndarray:
-    """Make the first component with |s_ij| >= (1 - 1e-8) max_i |s_ij| positive, per column.
+    """Make the first component with |s_ij| >= (1 - 1e-8) max_i |s_ij| positive, per column
+    (in place: S must be a fresh array).
 
     Deterministic also for the ordered chain, whose eigenvectors have several components of
     equal magnitude (the closed form sin(i j pi / (N + 1)) satisfies the same rule).
     """
     a = np.abs(S)
     first = np.argmax(a >= (1.0 - _SIGN_TOL) * a.max(axis=0), axis=0)
+    del a
     sign = np.sign(S[first, np.arange(S.shape[1])])
     sign[sign == 0] = 1.0
-    return S * sign
+    S *= sign
+    return S
 
 
-def eigenmodes(masses, stiffness="unit"):
+def eigenmodes(masses, stiffness="unit", *, max_bytes=MAX_BYTES):
     """Eigenfrequencies and M-orthonormal eigenvectors of the chain (Eqs 2.20-2.21, 3.13-3.14).
 
     Parameters
@@ -55,6 +63,8 @@ def eigenmodes(masses, stiffness="unit"):
     stiffness : "unit", "hertz", "hertz-3.6" or (N + 1,) array
         Springs, see ``contacts.spring_constants``: "unit" is Chapter 2 (Eq 2.16), "hertz" the
         linearized Hertz chain of Chapter 3 (Eq 3.10).
+    max_bytes : refuse (ValueError) a chain whose dense eigenvectors need more memory
+        (about ``17 N^2`` bytes: the LAPACK output and one temporary), default 4 GiB.
 
     Returns
     -------
@@ -63,6 +73,16 @@ def eigenmodes(masses, stiffness="unit"):
         is fixed so that its first largest-magnitude component is positive.
     """
     b = V.positive_array("masses", masses)
+    V.check_bytes(f"eigenmodes of N = {b.size} particles", 17 * b.size**2, max_bytes)
+    lam, Y, rs = _tridiagonal_eigen(b, stiffness)
+    Y *= rs[:, None]
+    return np.sqrt(lam), _fix_signs(Y)
+
+
+def _tridiagonal_eigen(b, stiffness):
+    """Eigenvalues ``lambda = omega^2`` and orthonormal eigenvectors Y of
+    ``D = M^-1/2 (-K) M^-1/2`` (Eq 2.20 in symmetric form), and ``rs = M^-1/2`` (``S = rs Y``,
+    columns not sign-fixed)."""
     k = spring_constants(b, stiffness)
     rs = 1.0 / np.sqrt(b)
     diag = (k[:-1] + k[1:]) * rs * rs
@@ -73,8 +93,7 @@ def eigenmodes(masses, stiffness="unit"):
         lam, Y = linalg.eigh_tridiagonal(diag, off)
     if lam[0] <= 0.0:
         raise ValueError(f"eigenvalues omega^2 must be > 0 (fixed walls), got {lam[0]!r}")
-    S = _fix_signs(Y * rs[:, None])
-    return np.sqrt(lam), S
+    return lam, Y, rs
 
 
 def modal_coefficients(masses, S, u0=None, v0=None):
@@ -105,10 +124,16 @@ def modal_coefficients(masses, S, u0=None, v0=None):
 
 @njit
 def _cos_sin_fill(omega, t0, dt, block, C, Sn):
-    """Fill ``C[j, m] = cos(omega_j (t0 + m dt))`` and ``Sn[j, m] = sin(...)`` by exact angle
-    addition: t = t_b + r dt with block starts t_b = t0 + b*block*dt. Each entry costs two
-    products and one sum of exactly evaluated cos/sin, so rounding errors do not accumulate.
-    ``C`` or ``Sn`` may have zero rows (not wanted)."""
+    """Fill ``C[j, m] = cos(omega_j (t0 + m dt))`` and ``Sn[j, m] = sin(...)`` by angle
+    addition, ``t = t_b + r dt``, with rotation recurrences instead of trig calls: per mode
+    the in-block table ``(cos, sin)(omega r dt)``, r < block, is ``r`` rotations by
+    ``omega dt``, and each block start ``t_b = t0 + b block dt`` is a rotation by
+    ``omega block dt`` of the previous one, re-seeded from exact trig every ``_RESEED``
+    blocks: about ``2 n_t / (block _RESEED)`` trig calls per mode instead of ``4 n_t / block``.
+    Each rotation adds ~2 ulp, so an entry is within ``2 (block + _RESEED) eps`` (< 4e-14) of
+    exact trig at the same arguments, whose error is the rounding of ``omega t`` itself
+    (ulp(1000) = 1.1e-13; tests/test_modes.py). ``C`` or ``Sn`` may have zero rows.
+    """
     n_t = max(C.shape[1], Sn.shape[1])
     want_c = C.shape[0] > 0
     want_s = Sn.shape[0] > 0
@@ -116,20 +141,30 @@ def _cos_sin_fill(omega, t0, dt, block, C, Sn):
     sr = np.empty(block)
     for j in range(omega.size):
         w = omega[j]
-        for r in range(block):
-            cr[r] = np.cos(w * (r * dt))
-            sr[r] = np.sin(w * (r * dt))
+        c1 = np.cos(w * dt)
+        s1 = np.sin(w * dt)
+        cr[0] = 1.0
+        sr[0] = 0.0
+        for r in range(1, block):
+            cr[r] = cr[r - 1] * c1 - sr[r - 1] * s1
+            sr[r] = sr[r - 1] * c1 + cr[r - 1] * s1
+        cb = np.cos(w * (block * dt))
+        sb = np.sin(w * (block * dt))
+        ca = sa = 0.0
         for start in range(0, n_t, block):
-            a = w * (t0 + start * dt)
-            ca = np.cos(a)
-            sa = np.sin(a)
+            if start % (_RESEED * block) == 0:     # exact seed every _RESEED blocks
+                ca = np.cos(w * (t0 + start * dt))
+                sa = np.sin(w * (t0 + start * dt))
             cnt = min(block, n_t - start)
             if want_c:
+                seg = C[j, start:start + cnt]   # 1-D views: these loops vectorize
                 for r in range(cnt):
-                    C[j, start + r] = ca * cr[r] - sa * sr[r]
+                    seg[r] = ca * cr[r] - sa * sr[r]
             if want_s:
+                seg = Sn[j, start:start + cnt]
                 for r in range(cnt):
-                    Sn[j, start + r] = sa * cr[r] + ca * sr[r]
+                    seg[r] = sa * cr[r] + ca * sr[r]
+            ca, sa = ca * cb - sa * sb, sa * cb + ca * sb
 
 
 def _uniform_step(t: np.ndarray):
@@ -152,68 +187,81 @@ def _fill_tables(omega, t, start, dt, C, Sn):
         np.sin(x, out=Sn)
 
 
-def cos_sin_table(omega, t):
+def cos_sin_table(omega, t, *, max_bytes=MAX_BYTES):
     """Matrices ``cos(omega_j t_m)`` and ``sin(omega_j t_m)``, shape (N, T).
 
-    On a uniform grid (e.g. ``numpy.linspace``) a numba kernel evaluates them by exact angle
-    addition in blocks of 64 samples (several times faster than ``numpy.cos`` of the outer
-    product and equal to it within a few ulp of the argument); otherwise ``numpy.cos/sin``.
+    On a uniform grid (e.g. ``numpy.linspace``) a numba kernel evaluates them by angle
+    addition with rotation recurrences (:func:`_cos_sin_fill`; many times faster than
+    ``numpy.cos`` of the outer product and as accurate); otherwise ``numpy.cos/sin``.
+    Tables larger than ``max_bytes`` (``16 N T`` bytes) are refused.
     """
     omega = V.finite_array("omega", omega, ndim=1)
     t = V.increasing_grid("t", t)
+    V.check_bytes(f"cos/sin tables of {omega.size} x {t.size}", 16 * omega.size * t.size,
+                max_bytes)
     C = np.empty((omega.size, t.size))
     Sn = np.empty((omega.size, t.size))
     _fill_tables(omega, t, 0, _uniform_step(t), C, Sn)
     return C, Sn
 
 
-def _synthesize(omega, S_rows, z0, w0, t, velocity, dtype=np.float64, chunk=_CHUNK):
+def _synthesize(omega, S_rows, z0, w0, t, velocity, chunk=_CHUNK):
     """u, v (P, T) at the selected rows of S (0-based rows already taken).
 
-    Time is processed in chunks: the (N, chunk) cos/sin tables are filled by the numba kernel
-    and multiplied by the (P, N) coefficient matrices with BLAS, so memory stays small and
-    only the tables that are needed are computed (an impulse needs sin for u, cos for v).
+    ``u = A_c cos + A_s sin`` and ``v = B_c cos + B_s sin`` with (P, N) coefficient matrices,
+    only those that are non-zero (an impulse needs sin for u, cos for v). Time runs in chunks:
+    the (N, chunk) tables (:func:`_fill_tables`) are multiplied by the matrices with BLAS.
+
+    Negligible modes are left out: mode j is dropped when every coefficient ``|a_pj|`` of it is
+    at most ``_DROP / N`` times its row's ``sum_j |a_pj|``. The dropped terms then change
+    ``u_p`` by at most ``_DROP sum_j |a_pj| <= _DROP sqrt(2N) max_t |u_p|`` (Parseval:
+    the mean of u_p^2 is sum_j a_pj^2 / 2), i.e. < 3e-15 relative for N = 256 -- rounding
+    level. In a disordered chain these are the modes localized away from the source or from
+    every recorded particle (a third of them for 9 particles at xi = 0.5).
     """
     n, p = omega.size, S_rows.shape[0]
     has_z, has_w = bool(np.any(z0)), bool(np.any(w0))
-    # u = A_c @ cos + A_s @ sin ; v = B_c @ cos + B_s @ sin
-    rows_c, rows_s = [], []
+    terms = []  # (output, cos or sin, coefficient matrix)
     if has_z:
-        rows_c.append(("u", S_rows * z0))
+        terms.append(("u", "cos", S_rows * z0))
     if has_w:
-        rows_s.append(("u", S_rows * (w0 / omega)))
+        terms.append(("u", "sin", S_rows * (w0 / omega)))
     if velocity and has_w:
-        rows_c.append(("v", S_rows * w0))
+        terms.append(("v", "cos", S_rows * w0))
     if velocity and has_z:
-        rows_s.append(("v", -S_rows * (z0 * omega)))
-    u = np.zeros((p, t.size))
-    v = np.zeros((p, t.size)) if velocity else None
-    out = {"u": u, "v": v}
+        terms.append(("v", "sin", -S_rows * (z0 * omega)))
+    keep = np.zeros(n, dtype=bool)
+    for _, _, a in terms:
+        size = np.abs(a)
+        keep |= np.any(size > (_DROP / n) * size.sum(axis=1, keepdims=True), axis=0)
+    omega = omega[keep]
+    terms = [(name, kind, a[:, keep]) for name, kind, a in terms]
+    out = {"u": np.zeros((p, t.size)), "v": np.zeros((p, t.size)) if velocity else None}
+    first = {name: min(i for i, term in enumerate(terms) if term[0] == name)
+             for name in {term[0] for term in terms}}
     dt = _uniform_step(t)
     width = min(chunk, t.size)
-    C = np.empty((n if rows_c else 0, width))
-    Sn = np.empty((n if rows_s else 0, width))
-    Ac = [a.astype(dtype) for _, a in rows_c]
-    As = [a.astype(dtype) for _, a in rows_s]
+    kinds = {kind for _, kind, _ in terms}
+    C = np.empty((omega.size if "cos" in kinds else 0, width))
+    Sn = np.empty((omega.size if "sin" in kinds else 0, width))
     for start in range(0, t.size, width):
         stop = min(start + width, t.size)
-        c, s_ = C[:, :stop - start], Sn[:, :stop - start]
-        _fill_tables(omega, t, start, dt, c, s_)
-        if dtype != np.float64:
-            c, s_ = c.astype(dtype), s_.astype(dtype)
-        for (name, _), a in zip(rows_c, Ac):
-            out[name][:, start:stop] += a @ c
-        for (name, _), a in zip(rows_s, As):
-            out[name][:, start:stop] += a @ s_
-    return u, v
+        tables = {"cos": C[:, :stop - start], "sin": Sn[:, :stop - start]}
+        _fill_tables(omega, t, start, dt, tables["cos"], tables["sin"])
+        for i, (name, kind, a) in enumerate(terms):
+            if i == first[name]:
+                np.matmul(a, tables[kind], out=out[name][:, start:stop])
+            else:
+                out[name][:, start:stop] += a @ tables[kind]
+    return out["u"], out["v"]
 
 
-def synthesize(omega, S, z0, w0, t, particles=None, *, velocity=True, dtype=np.float64):
+def synthesize(omega, S, z0, w0, t, particles=None, *, velocity=True):
     """Displacements (and velocities) from modal amplitudes (Eqs 2.24, 2.27 with f = 0).
 
     ``z_j(t) = z0_j cos(omega_j t) + w0_j sin(omega_j t) / omega_j``, ``u_p = sum_j S_pj z_j``,
-    ``v_p = sum_j S_pj dz_j/dt``, evaluated only at the requested particles as BLAS products
-    of (P, N) coefficient matrices with (N, T) cos/sin tables (built chunk by chunk).
+    ``v_p = sum_j S_pj dz_j/dt``, evaluated only at the requested particles (see
+    :func:`_synthesize`: chunked cos/sin tables times BLAS, negligible modes left out).
 
     Parameters
     ----------
@@ -223,8 +271,6 @@ def synthesize(omega, S, z0, w0, t, particles=None, *, velocity=True, dtype=np.f
     t : (T,) strictly increasing times.
     particles : 1-based particle numbers (default all 1..N).
     velocity : also return v (else v is None).
-    dtype : dtype of the tables in the products (float64 default; float32 is faster but only
-        ~1e-7 relative accurate, too coarse for sample-exact arrival picking).
 
     Returns
     -------
@@ -241,7 +287,7 @@ def synthesize(omega, S, z0, w0, t, particles=None, *, velocity=True, dtype=np.f
         raise ValueError(f"z0 and w0 must have N = {n} entries, got {z0.size} and {w0.size}")
     t = V.increasing_grid("t", t)
     idx = np.arange(n) if particles is None else V.particles("particles", particles, n)
-    return _synthesize(omega, S[idx], z0, w0, t, velocity, np.dtype(dtype))
+    return _synthesize(omega, S[idx], z0, w0, t, velocity)
 
 
 def _single_source(source, n) -> int:
@@ -293,13 +339,20 @@ def impulse_fields(masses, v0, t, *, source=1, particles=None, stiffness="unit",
     src = _single_source(source, n)
     V.choice("coefficients", coefficients, ("exact", "thesis"))
     pnum = _particle_numbers(particles, n)
-    omega, S = modes if modes is not None else eigenmodes(b, stiffness)
-    w0 = S[src] * ((b[src] * v0) if coefficients == "exact" else v0)
+    if modes is not None:
+        omega, S = modes
+        s_src, s_rows = S[src], S[pnum - 1]
+    else:  # only the rows of S that are used; a column's sign cancels in S_pj S_nj
+        V.check_bytes(f"eigenmodes of N = {n} particles", 17 * n**2, MAX_BYTES)
+        lam, Y, rs = _tridiagonal_eigen(b, stiffness)
+        omega = np.sqrt(lam)
+        s_src, s_rows = Y[src] * rs[src], Y[pnum - 1] * rs[pnum - 1, None]
+    w0 = s_src * ((b[src] * v0) if coefficients == "exact" else v0)
     if single:  # the chunked synthesis needs a grid of >= 2 samples: add one, drop it
-        u, v = _synthesize(omega, S[pnum - 1], np.zeros(n), w0,
+        u, v = _synthesize(omega, s_rows, np.zeros(n), w0,
                            np.array([t_arr[0], t_arr[0] + 1.0]), velocity)
         return u[:, :1], (v[:, :1] if velocity else None)
-    return _synthesize(omega, S[pnum - 1], np.zeros(n), w0, t_arr, velocity)
+    return _synthesize(omega, s_rows, np.zeros(n), w0, t_arr, velocity)
 
 
 def impulse_response(masses, v0, t, *, source=1, particles=None, stiffness="unit",
@@ -362,7 +415,7 @@ def _dataset(u, v, pnum, t, attrs):
     )
 
 
-def ordered_chain_modes(n):
+def ordered_chain_modes(n, *, max_bytes=MAX_BYTES):
     """Closed-form modes of the ordered chain (unit masses and springs, fixed walls).
 
     ``omega_j = 2 sin(j pi / (2 (N + 1)))``, ``S_ij = sqrt(2 / (N + 1)) sin(i j pi / (N + 1))``,
@@ -371,9 +424,11 @@ def ordered_chain_modes(n):
     Erratum (Sect. 2.2.7): the thesis prints ``omega_j^2 = 2 sin^2(j pi / N)`` and eigenvectors
     ``sin(i j pi / N)``, i = 1..N-1. For N moving particles between fixed walls the eigenvalues
     of Eq 2.36 are ``4 sin^2(j pi / (2 (N + 1)))`` (the maximum frequency is 2, Eq 2.40, not
-    sqrt(2)) and the eigenvectors ``sin(i j pi / (N + 1))``.
+    sqrt(2)) and the eigenvectors ``sin(i j pi / (N + 1))``. ``max_bytes`` as in
+    :func:`eigenmodes` (here about ``18 N^2`` bytes).
     """
     n = V.positive_int("n", n)
+    V.check_bytes(f"ordered_chain_modes of N = {n} particles", 18 * n**2, max_bytes)
     j = np.arange(1, n + 1)
     omega = 2.0 * np.sin(j * np.pi / (2.0 * (n + 1)))
     S = np.sqrt(2.0 / (n + 1)) * np.sin(np.outer(j, j) * np.pi / (n + 1))

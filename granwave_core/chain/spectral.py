@@ -24,10 +24,16 @@ def participation_ratio(S) -> np.ndarray:
 
     For the ordered chain with fixed walls every mode has ``P = 2 (N + 1) / 3`` (171.33 for
     N = 256), except mode j = (N + 1) / 2 when N is odd, which has ``P = (N + 1) / 2``.
+
+    P is scale-invariant: each column is first scaled by the power of 2 nearest below its
+    max |s_ij| (exact in floating point, so the result is bit for bit that of the unscaled
+    formula wherever ``s^4`` neither overflows nor underflows), which keeps amplitudes from
+    1e-300 to 1e300 in range.
     """
     S = V.finite_array("S", S, ndim=2)
     if S.size == 0:
         raise ValueError(f"S must be non-empty, got shape {S.shape}")
+    S = np.ldexp(S, -np.frexp(np.abs(S).max(axis=0))[1])
     s2 = S**2
     norm = s2.sum(axis=0)
     if np.any(norm == 0):
@@ -104,11 +110,17 @@ def dominant_frequency(omega, S, masses, k, *, moment=1) -> np.ndarray:
     return out.reshape(kk.shape)
 
 
-def frequency_bins(width=FREQ_BIN, omega_max=2.5) -> np.ndarray:
-    """Bin edges ``0, width, 2 width, ...`` up to at least ``omega_max`` (Figs 2.11, 2.13)."""
+def frequency_bins(width=FREQ_BIN, omega_max=2.5, *, max_bins=10**7) -> np.ndarray:
+    """Bin edges ``0, width, 2 width, ...`` up to at least ``omega_max`` (Figs 2.11, 2.13);
+    more than ``max_bins`` bins are refused."""
     width = V.finite_scalar("width", width, lo=0.0, lo_open=True)
     omega_max = V.finite_scalar("omega_max", omega_max, lo=0.0, lo_open=True)
-    nb = int(np.ceil(omega_max / width - 1e-9))
+    bins = np.ceil(omega_max / width - 1e-9)
+    if bins > max_bins:
+        raise ValueError(f"width = {width!r} would give {bins:.4g} bins up to omega_max = "
+                         f"{omega_max!r}, more than max_bins = {max_bins}; pass a larger width "
+                         "or max_bins=")
+    nb = int(bins)
     return width * np.arange(nb + 1)
 
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from granwave_core._validate import choice, finite_scalar
+from granwave_core._validate import choice, finite_array, finite_scalar
 
 __all__ = ["lattice_f", "lattice_g", "lattice_dispersion", "band_edges", "G_COEFFICIENT",
            "K_MAX_L"]
@@ -44,11 +44,16 @@ def _rho(rho) -> float:
     return finite_scalar("rho", rho, lo=0.0)
 
 
+def _kl(k, l):  # noqa: E741
+    """``k l`` for finite wavenumbers k (any shape) and a lattice length l > 0."""
+    return finite_array("k", k) * finite_scalar("l", l, lo=0.0, lo_open=True)
+
+
 def lattice_f(k, rho, l, form="corrected"):  # noqa: E741 (the thesis symbol)
     """f(k, rho) of Eq 4.6 (``form`` is accepted for symmetry with :func:`lattice_g`)."""
     choice("form", form, G_COEFFICIENT)
     rho = _rho(rho)
-    kl = np.asarray(k, dtype=float) * finite_scalar("l", l, lo=0.0, lo_open=True)
+    kl = _kl(k, l)
     return 2.0 * np.sin(kl) ** 2 + 9.0 * rho * np.cos(kl) ** 2 + 11.0 * rho
 
 
@@ -56,7 +61,7 @@ def lattice_g(k, rho, l, form="corrected"):  # noqa: E741
     """g(k, rho) of Eq 4.7 with the cos^2 coefficient ``G_COEFFICIENT[form]`` (module docstring)."""
     G = G_COEFFICIENT[choice("form", form, G_COEFFICIENT)]
     rho = _rho(rho)
-    kl = np.asarray(k, dtype=float) * finite_scalar("l", l, lo=0.0, lo_open=True)
+    kl = _kl(k, l)
     return (4.0 * np.sin(kl) ** 4 + rho * (G * rho - 4.0) * np.cos(kl) ** 2
             - rho * (121.0 / 4.0 * rho + 21.0) * np.sin(2.0 * kl) ** 2 + rho * (rho + 4.0))
 
@@ -67,7 +72,7 @@ def lattice_dispersion(k, rho, *, c_t, c_r, l, form="corrected"):  # noqa: E741
     Parameters
     ----------
     k : array_like
-        Wavenumber in 1/d0 (the model is periodic in k l with period pi; the book uses
+        Finite wavenumber in 1/d0 (the model is periodic in k l with period pi; the book uses
         0 <= k l <= pi/2).
     rho : float
         Stiffness ratio k_t / k_n >= 0.
@@ -102,6 +107,8 @@ def band_edges(rho, *, c_t, c_r):
     rho = np.asarray(rho, dtype=float)
     if np.any(~np.isfinite(rho)) or np.any(rho < 0):
         raise ValueError(f"rho must be finite and >= 0, got {rho!r}")
+    c_t = finite_scalar("c_t", c_t, lo=0.0)
+    c_r = finite_scalar("c_r", c_r, lo=0.0)
     return {"omega_r0": c_r * np.sqrt(40.0 * rho),
             "omega_r_kmax": 2.0 * c_r * np.sqrt(3.0 * rho + 1.0),
             "omega_t_kmax": c_t * np.sqrt(10.0 * rho),

@@ -65,6 +65,11 @@ __all__ = [
 #: configurations (16 vectors x 100 packings).
 VDOS_DEFAULTS = dict(n_moments=1024, n_vectors=16)
 
+#: Default memory limit of the dense paths (``max_bytes=`` overrides it): they need about
+#: ``16 dim^2`` bytes (eigenvalues, :func:`vdos_dense`) and ``32 dim^2`` (eigenvectors,
+#: :func:`normal_modes`), so the default admits dim <= 16384 and 11585.
+MAX_BYTES = 4 * 2**30
+
 
 class SpectralBounds(NamedTuple):
     """Interval ``[lo, hi]`` containing the spectrum of ``A``; ``X = (A - b) / a``."""
@@ -89,7 +94,11 @@ class SpectralBounds(NamedTuple):
 
 
 def _check_matrix(A, name="A"):
-    """Return ``A`` as float64 CSR with sorted indices, checking it is square and symmetric."""
+    """Return ``A`` as float64 CSR with sorted indices, checking it is real, square and
+    symmetric."""
+    dtype = A.dtype if sp.issparse(A) else np.asarray(A).dtype
+    if dtype.kind not in "biuf":
+        raise ValueError(f"{name} must be a real symmetric matrix, got dtype {dtype}")
     if not sp.issparse(A):
         arr = np.asarray(A)
         if arr.ndim != 2:
@@ -429,13 +438,15 @@ def binned_vdos(omega, omega_edges):
     return counts / (omega.size * np.diff(edges))
 
 
-def vdos_dense(A, omega_edges, *, n_zero=0):
+def vdos_dense(A, omega_edges, *, n_zero=0, max_bytes=MAX_BYTES):
     """vDOS by dense diagonalisation (``numpy.linalg.eigvalsh``), same bins and normalisation.
 
     The ``n_zero`` eigenvalues of smallest magnitude are dropped; ``omega = sqrt(max(lambda,0))``;
-    ``g = counts / ((dim - n_zero) * d_omega)`` (:func:`binned_vdos`).
+    ``g = counts / ((dim - n_zero) * d_omega)`` (:func:`binned_vdos`). A matrix whose dense
+    copies need more than ``max_bytes`` (about ``16 dim^2``) is refused.
     """
     A, edges, n_zero, dim = _vdos_args(A, omega_edges, n_zero)
+    V.check_bytes(f"dense eigenvalues of a {dim} x {dim} matrix", 16 * dim**2, max_bytes)
     lam = np.linalg.eigvalsh(A.toarray())
     omega = np.sqrt(np.maximum(lam[_nonzero_modes(lam, n_zero)], 0.0))
     return binned_vdos(omega, edges)
@@ -454,7 +465,7 @@ class NormalModes(NamedTuple):
     Q: np.ndarray
 
 
-def normal_modes(A, *, dof, n_zero=0):
+def normal_modes(A, *, dof, n_zero=0, max_bytes=MAX_BYTES):
     """Dense eigenvectors of ``A = M^-1/2 D M^-1/2`` and their energies (Sect. 4.4, Fig 4.6).
 
     The thesis's ``K_v = sum_i m u_iv^2 / 2N`` (v = x, y), ``Q = sum_i I_i theta_i^2 / 2N``
@@ -472,6 +483,7 @@ def normal_modes(A, *, dof, n_zero=0):
         Degrees of freedom per disk.
     n_zero : int
         Exact zero modes to drop (the ``n_zero`` eigenvalues of smallest magnitude).
+    max_bytes : refuse a matrix whose dense eigenvectors need more (about ``32 dim^2`` bytes).
 
     Returns
     -------
@@ -486,6 +498,7 @@ def normal_modes(A, *, dof, n_zero=0):
     n_zero = V.positive_int("n_zero", n_zero, minimum=0)
     if n_zero >= dim:
         raise ValueError(f"n_zero must be < dim = {dim}, got {n_zero}")
+    V.check_bytes(f"dense eigenvectors of a {dim} x {dim} matrix", 32 * dim**2, max_bytes)
     n = dim // dof
     lam, w = np.linalg.eigh(A.toarray())
     w2 = (w * w).reshape(n, dof, -1)
@@ -497,7 +510,7 @@ def normal_modes(A, *, dof, n_zero=0):
 
 
 def vdos(A, omega_edges, *, method="kpm", n_moments=None, n_vectors=None, rng=0, n_zero=0,
-         bounds=None):
+         bounds=None, max_bytes=MAX_BYTES):
     """Vibrational density of states ``g(omega)`` per frequency bin (Fig. 4.1).
 
     Parameters
@@ -513,6 +526,8 @@ def vdos(A, omega_edges, *, method="kpm", n_moments=None, n_vectors=None, rng=0,
     n_zero : int
         Number of exact zero modes to remove (delta at lambda = 0; see module docstring).
     bounds : SpectralBounds, optional
+    max_bytes : memory limit of the KPM vectors (``8 dim n_vectors`` bytes, times 3) or of the
+        dense path (:func:`vdos_dense`).
 
     Returns
     -------
@@ -522,10 +537,12 @@ def vdos(A, omega_edges, *, method="kpm", n_moments=None, n_vectors=None, rng=0,
     """
     V.choice("method", method, {"kpm", "dense"})
     if method == "dense":
-        return vdos_dense(A, omega_edges, n_zero=n_zero)
+        return vdos_dense(A, omega_edges, n_zero=n_zero, max_bytes=max_bytes)
     A, edges, n_zero, dim = _vdos_args(A, omega_edges, n_zero)
     n_moments = VDOS_DEFAULTS["n_moments"] if n_moments is None else n_moments
     n_vectors = VDOS_DEFAULTS["n_vectors"] if n_vectors is None else n_vectors
+    V.check_bytes(f"KPM with {n_vectors} vectors of dimension {dim}",
+                 24 * dim * V.positive_int("n_vectors", n_vectors), max_bytes)
     bounds = spectral_bounds(A) if bounds is None else _check_bounds(bounds)
     mu = kpm_moments(A, n_moments, n_vectors=n_vectors, rng=rng, bounds=bounds)
     mu = _remove_zero_modes(mu, bounds, n_zero, dim)
