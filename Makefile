@@ -46,7 +46,7 @@ export TQDM_DISABLE := 1
 endif
 
 .PHONY: help install test notebooks book book-quick book-check browser-deps browser-check data \
-	bench lint lab cff-check clean distclean
+	bench lint lab cff-check cf-check clean distclean
 
 help:
 	@echo "make book       build the book into book/_build/html (open book/_build/html/index.html)"
@@ -78,7 +78,7 @@ $(STAMP): pyproject.toml constraints.txt
 	"$(PY)" -m pip install $(PIP_FLAGS) -c constraints.txt -e ".[$(EXTRAS)]"
 	touch "$@"
 
-test: $(STAMP) browser-deps cff-check
+test: $(STAMP) browser-deps cff-check cf-check
 	"$(VENV)/bin/ruff" check .
 	"$(PY)" -m pytest -n $(PYTEST_WORKERS) --dist load -m "not browser" $(PYTEST_ARGS)
 	"$(PY)" -m granwave_core.cli verify
@@ -144,6 +144,18 @@ $(CFF_VENV)/.installed: constraints-cff.txt
 	"$(CFF_VENV)/bin/python" -m pip install $(PIP_FLAGS) -c constraints-cff.txt cffconvert
 	touch "$@"
 
+# Every committed dataset against the CF conventions (suite cf:1.10 of the IOOS compliance-checker,
+# which bundles the standard-name table: no network) in an environment of its own, pins in
+# constraints-cf.txt. tests/cf_check.py allows only the thesis's scaled units (issue 13).
+CF_VENV ?= .venv-cf
+cf-check: $(CF_VENV)/.installed
+	"$(CF_VENV)/bin/python" tests/cf_check.py
+
+$(CF_VENV)/.installed: constraints-cf.txt
+	@if [ ! -x "$(CF_VENV)/bin/python" ]; then "$(PYTHON_BOOT)" -m venv "$(CF_VENV)"; fi
+	"$(CF_VENV)/bin/python" -m pip install $(PIP_FLAGS) -c constraints-cf.txt compliance-checker
+	touch "$@"
+
 # JupyterLab on the chapter pages: Markdown files open as notebooks (jupytext's Lab extension, set
 # as the default viewer in this venv's settings overrides); LAB_ARGS e.g. --no-browser --port=8899.
 LAB_ARGS ?=
@@ -158,4 +170,4 @@ clean:
 	find . -path ./$(VENV) -prune -o -name __pycache__ -type d -prune -exec rm -rf {} +
 
 distclean: clean
-	rm -rf "$(VENV)" "$(CFF_VENV)" *.egg-info
+	rm -rf "$(VENV)" "$(CFF_VENV)" "$(CF_VENV)" *.egg-info

@@ -5,11 +5,18 @@
     granwave list     [--profile P]                       datasets and the state of their files
     granwave compute  NAME ...|all [--profile P] [--workers N | --scheduler ADDRESS]
                       [--connect-timeout S] [--recompute] [--no-progress]
+                      [--set KEY=VALUE ...]               one dataset with your own parameters
+    granwave params   NAME                                the parameters --set may change
     granwave claims   [--json | --check | --accept] [--profile P]   the thesis's claims vs
                                                           our values; --check / --accept
                                                           against tests/claims_values.json
-    granwave verify   [NAME ...] [--profile P] [--n-check K]   recompute fingerprints
+    granwave verify   [NAME ...] [--profile P] [--n-check K] [--custom]   recompute fingerprints
     granwave figures  --out DIR [--profile P] [--only NAME ...] [--format png]
+                      [--set DATASET.KEY=VALUE ...]       figures of custom datasets
+
+``--set`` on ``claims`` and ``figures`` names the dataset (``ch5_fronts.n=1024``); on
+``compute`` the dataset is the one NAME. Custom datasets live under
+``<data root>/custom/ch<N>/<name>-<key>.nc``, keyed by their parameters.
 
 Global options: ``--data-root DIR`` (else ``$GRANWAVE_DATA``), ``-v`` / ``-q``.
 The profile defaults to ``$GRANWAVE_PROFILE`` or ``thesis``.
@@ -17,7 +24,7 @@ The profile defaults to ``$GRANWAVE_PROFILE`` or ``thesis``.
 Where ``compute`` runs the blocks of an ensemble (the result is bit-identical in every case):
 
 * default: in the ``granwave`` process; ``--workers N``: N local worker processes
-  (``ProcessPoolExecutor``, forkserver; 0 = all CPUs), as before;
+  (``ProcessPoolExecutor``, spawn; they die with the parent; 0 = all CPUs);
 * ``--scheduler tcp://host:port``: the workers of a running dask.distributed cluster;
 * ``--scheduler local:N``: a dask ``LocalCluster`` of N single-threaded worker processes, started
   for this command and shut down after it.
@@ -50,6 +57,8 @@ EXIT_OK, EXIT_FAIL, EXIT_USAGE, EXIT_BUSY = 0, 1, 2, 3
 #: commands that may write under the data root (compute, and claims / figures, which compute a
 #: missing dataset)
 _WRITERS = ("compute", "claims", "figures")
+
+_SET_HELP = "override a parameter (repeatable; `granwave params NAME` lists them)"
 
 
 class _UsageError(Exception):
@@ -101,9 +110,14 @@ def build_parser() -> argparse.ArgumentParser:
                        help="run the blocks on dask: 'tcp://host:port' of a running "
                             "scheduler, or 'local:N' for a LocalCluster of N processes")
     sp.add_argument("--connect-timeout", type=float, default=10.0, metavar="S",
-                    help="seconds to wait for the dask scheduler (default 10)")
+                    help="seconds to wait for the dask scheduler, and for a live worker "
+                         "during a run (default 10)")
     sp.add_argument("--recompute", action="store_true", help="recompute even if fresh")
     sp.add_argument("--no-progress", action="store_true", help="no progress bars")
+    sp.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=_SET_HELP)
+
+    sp = sub.add_parser("params", help="the parameters of a dataset that --set may change")
+    sp.add_argument("name", metavar="NAME", help="dataset name")
 
     sp = sub.add_parser("claims", help="evaluate the thesis's quantitative claims")
     sp.add_argument("--json", action="store_true", help="print a JSON list of records")
@@ -114,11 +128,15 @@ def build_parser() -> argparse.ArgumentParser:
                     help="print what moved, then write the current values (thesis profile) to "
                          "tests/claims_values.json: the deliberate step that accepts a change")
     profile_opt(sp)
+    sp.add_argument("--set", action="append", default=[], metavar="DATASET.KEY=VALUE",
+                    help="judge the claims on a custom dataset (repeatable)")
 
     sp = sub.add_parser("verify", help="check stored data against recomputed realizations")
     sp.add_argument("names", nargs="*", metavar="NAME", help="dataset names (default: all)")
     profile_opt(sp)
     sp.add_argument("--n-check", type=int, default=3, help="realizations per dataset (3)")
+    sp.add_argument("--custom", action="store_true",
+                    help="also verify every custom dataset (data/computed/custom/)")
 
     sp = sub.add_parser("figures", help="render the registered thesis figures")
     sp.add_argument("--out", required=True, metavar="DIR", help="output directory")
@@ -126,6 +144,8 @@ def build_parser() -> argparse.ArgumentParser:
     sp.add_argument("--only", nargs="+", metavar="NAME", default=None, help="figure names")
     sp.add_argument("--format", default="png", choices=("png", "pdf", "svg"),
                     help="file format (default png)")
+    sp.add_argument("--set", action="append", default=[], metavar="DATASET.KEY=VALUE",
+                    help="draw the figures from a custom dataset (repeatable)")
     return p
 
 
@@ -173,14 +193,23 @@ def _cmd_list(args) -> int:
     from granwave_core import datasets
 
     profile = _profile(args)
-    rows = []
+    rows, notes = [], []
     for spec in datasets.specs():
         if profile in spec.profiles:
-            state = datasets.status(spec.name, profile, root=args.data_root)
+            state, why = datasets.status(spec.name, profile, root=args.data_root, reason=True)
+            if state in ("damaged", "stale"):
+                notes.append(f"{spec.name}: {state}: {why}")
         else:
             state = "n/a"
         rows.append([spec.name, str(spec.chapter), ", ".join(spec.figures), state])
     print(_table(rows, ["name", "chapter", "figures", f"{profile} file"]))
+    custom = datasets.custom_files(args.data_root)
+    if custom:
+        print("\ncustom datasets (granwave compute NAME --set KEY=VALUE):")
+        print(_table([[c.name, c.state, c.settings, str(c.path)] for c in custom],
+                     ["name", "state", "settings", "file"]))
+    for n in notes:
+        print(n, file=sys.stderr)
     return EXIT_OK
 
 
@@ -193,6 +222,15 @@ def _cmd_compute(args) -> int:
         raise _UsageError(f"--workers must be >= 0, got {workers}")
     if workers == 0:
         workers = os.cpu_count() or 1
+    settings = _settings(args.set)
+    if settings and len(args.names) != 1 or settings and args.names == ["all"]:
+        raise _UsageError(f"--set needs exactly one dataset NAME, got {args.names}")
+    if settings:
+        name = args.names[0]
+        try:
+            datasets.check_params(datasets.get_spec(name), settings, profile)
+        except ValueError as exc:
+            raise _UsageError(str(exc)) from None
     if args.names == ["all"]:
         names = [s.name for s in datasets.specs() if profile in s.profiles]
     else:
@@ -205,14 +243,77 @@ def _cmd_compute(args) -> int:
             except ValueError as exc:
                 raise _UsageError(str(exc)) from None
     with contextlib.ExitStack() as stack:
-        run = datasets.Run(workers=workers, scheduler=_scheduler(args, stack),
-                           progress=not args.no_progress)
+        try:
+            run = datasets.Run(workers=workers, scheduler=_scheduler(args, stack),
+                               progress=not args.no_progress, worker_timeout=args.connect_timeout)
+        except ValueError as exc:
+            raise _UsageError(f"--connect-timeout: {exc}") from None
         for n in names:
+            params = settings or None
             _, action, reason = datasets.fetch(n, profile, run, recompute=args.recompute,
-                                               root=args.data_root)
-            path = datasets.data_path(n, profile, args.data_root)
+                                               root=args.data_root, params=params)
+            path = datasets.data_path(n, profile, args.data_root, params=params)
             why = "" if action == "loaded" else f" ({reason})"
             print(f"{n}: {action} {path}{why}")
+    return EXIT_OK
+
+
+def _settings(items: list[str]) -> dict:
+    """``--set KEY=VALUE`` items as a dict (values still strings; a repeated key is refused)."""
+    from granwave_core import datasets
+
+    out: dict = {}
+    for item in items:
+        try:
+            k, v = datasets.parse_setting(item)
+        except ValueError as exc:
+            raise _UsageError(f"--set: {exc}") from None
+        if k in out:
+            raise _UsageError(f"--set {k} given twice (expected once, got {out[k]!r} and {v!r})")
+        out[k] = v
+    return out
+
+
+def _dataset_settings(items: list[str]) -> dict:
+    """``--set DATASET.KEY=VALUE`` items as ``{dataset: {key: value}}``."""
+    from granwave_core import datasets
+
+    out: dict = {}
+    for k, v in _settings(items).items():
+        name, dot, key = k.rpartition(".")
+        if not dot or not name or not key:
+            raise _UsageError(f"--set here needs DATASET.KEY=VALUE (e.g. ch5_fronts.n=1024), "
+                              f"got {k}={v}")
+        try:
+            datasets.get_spec(name)
+        except ValueError as exc:
+            raise _UsageError(f"--set: {exc}") from None
+        out.setdefault(name, {})[key] = v
+    return out
+
+
+def _cmd_params(args) -> int:
+    from granwave_core import datasets
+
+    try:
+        spec = datasets.get_spec(args.name)
+    except ValueError as exc:
+        raise _UsageError(str(exc)) from None
+    if not spec.parameters:
+        print(f"{spec.name} has no settable parameters")
+        return EXIT_OK
+    import textwrap
+
+    print(f"{spec.name}: {spec.description}\n")
+    for k, prm in sorted(spec.parameters.items()):
+        q, t = (datasets._setting_text(spec.profiles[p].get(k)) for p in ("quick", "thesis"))
+        print(f"{k}  [{prm.units}]  quick: {q}  thesis: {t}")
+        for line in textwrap.wrap(prm.meaning, 88):
+            print(f"    {line}")
+        print(f"    allowed: {prm.allowed()}")
+    first = sorted(spec.parameters)[0]
+    print(f"\nexample: granwave compute {spec.name} --profile thesis --set "
+          f"{first}={datasets._setting_text(spec.profiles['thesis'].get(first))}")
     return EXIT_OK
 
 
@@ -239,7 +340,14 @@ def _cmd_claims(args) -> int:
     if (args.check or args.accept) and profile != "thesis":
         raise _UsageError(f"--check and --accept compare the thesis profile, got --profile "
                           f"{profile}")
-    results = claims.evaluate(profile, root=args.data_root)
+    overrides = _dataset_settings(args.set)
+    if overrides and (args.check or args.accept):
+        raise _UsageError("--check and --accept compare the pinned thesis profile; they cannot "
+                          "be combined with --set")
+    from granwave_core import datasets
+
+    with datasets.using(overrides):
+        results = claims.evaluate(profile, root=args.data_root)
     if args.check or args.accept:
         moved = claims.moves(claims.read_pins(), claims.pin_records(results))
         print(claims.moves_table(moved))
@@ -288,6 +396,14 @@ def _cmd_verify(args) -> int:
             except ValueError as exc:
                 raise _UsageError(str(exc)) from None
     results = datasets.verify_all(profile, args.n_check, names=names, root=args.data_root)
+    if args.custom:  # every custom dataset too, with the parameters it was made with
+        for c in datasets.custom_files(args.data_root):
+            if c.state == "fresh" and c.base:
+                results.append(datasets.verify(c.name, c.base, args.n_check, root=args.data_root,
+                                               params=c.overrides))
+            else:
+                results.append(datasets.VerifyResult(False, f"{c.state}: {c.path}", {},
+                                                     name=c.name, profile=datasets.CUSTOM))
     rows = [[r.name, "skip" if r.skipped else ("ok" if r.ok else "FAIL"), r.message]
             for r in results]
     print(_table(rows, ["name", "result", "message"]))
@@ -308,16 +424,20 @@ def _cmd_figures(args) -> int:
     unknown = [n for n in names if n not in table]
     if unknown:
         raise _UsageError(f"unknown figures {unknown}; known: {sorted(table)}")
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    import matplotlib.pyplot as plt
+    overrides = _dataset_settings(args.set)
+    from granwave_core import datasets
 
-    for n in names:
-        fig = figures.render(n, profile, root=args.data_root)
-        target = out / f"{n}.{args.format}"
-        fig.savefig(target)
-        plt.close(fig)
-        print(f"{n}: {target}")
+    with datasets.using(overrides):
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        import matplotlib.pyplot as plt
+
+        for n in names:
+            fig = figures.render(n, profile, root=args.data_root)
+            target = out / f"{n}.{args.format}"
+            fig.savefig(target)
+            plt.close(fig)
+            print(f"{n}: {target}")
     return EXIT_OK
 
 
@@ -342,7 +462,7 @@ def _check_data_root(args) -> None:
 
 
 _COMMANDS = {"list": _cmd_list, "compute": _cmd_compute, "claims": _cmd_claims,
-             "verify": _cmd_verify, "figures": _cmd_figures}
+             "verify": _cmd_verify, "figures": _cmd_figures, "params": _cmd_params}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -354,10 +474,12 @@ def main(argv: list[str] | None = None) -> int:
         return int(exc.code) if isinstance(exc.code, int) else EXIT_USAGE
     _setup_logging(args.verbose - args.quiet)
     from granwave_core.datasets import DatasetBusyError
+    from granwave_core.ensemble import signals_as_interrupt
 
     try:
         _check_data_root(args)
-        return _COMMANDS[args.command](args)
+        with signals_as_interrupt():  # SIGTERM too stops workers, keeps checkpoints, cleans up
+            return _COMMANDS[args.command](args)
     except (_UsageError, ValueError) as exc:  # bad input: one line, nothing computed or written
         print(f"granwave {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_USAGE
@@ -368,9 +490,11 @@ def main(argv: list[str] | None = None) -> int:
         where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
         print(f"granwave {args.command}: error: {exc.strerror or exc}{where}", file=sys.stderr)
         return EXIT_FAIL
-    except KeyboardInterrupt:
-        print("granwave: interrupted (finished blocks are kept as checkpoints)", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM (ensemble.Interrupted says which)
+        why = str(exc) or "interrupted"
+        print(f"granwave {args.command}: {why} (finished blocks are kept as checkpoints; rerun "
+              "to resume)", file=sys.stderr)
+        return int(getattr(exc, "exit_code", 130))
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -42,7 +42,8 @@ import logging
 import os
 import re
 import shutil
-from collections.abc import Callable, Sequence
+import time
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -58,10 +59,21 @@ from granwave_core.store import (
     check_fresh,
     move_aside,
     open_checked,
+    probe,
 )
 
 __all__ = [
     "DatasetSpec",
+    "Param",
+    "PARAM_KINDS",
+    "CUSTOM",
+    "check_params",
+    "parse_setting",
+    "describe",
+    "redescribe",
+    "custom_files",
+    "CustomFile",
+    "using",
     "DatasetBusyError",
     "VerifyResult",
     "Run",
@@ -89,10 +101,76 @@ log = logging.getLogger("granwave")
 #: ``thesis`` (the thesis's sizes, committed).
 PROFILES = ("quick", "thesis")
 
+#: Label (and directory under the data root) of datasets computed with user parameters.
+CUSTOM = "custom"
+
 #: Specs added for the body of :func:`registered` (tests), by name.
 _EXTRA: dict[str, DatasetSpec] = {}
 
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.-]*$")
+
+
+#: Kinds of a user-settable parameter (:class:`Param`) and how ``--set key=value`` is read.
+PARAM_KINDS = ("int", "float", "bool", "str", "ints", "floats", "strs")
+
+
+@dataclass(frozen=True)
+class Param:
+    """A parameter of a dataset that a user may set (``granwave compute NAME --set key=value``,
+    ``datasets.get(NAME, params={key: value})``); listed by ``granwave params NAME``.
+
+    Attributes
+    ----------
+    meaning : str
+        What the parameter is, in the thesis's words, with its symbol and section
+        (e.g. ``"chain length N (Sect. 2.2)"``).
+    kind : str
+        One of :data:`PARAM_KINDS`: ``int``, ``float``, ``bool``, ``str``, or a list
+        ``ints`` / ``floats`` / ``strs`` (written ``0.2,0.4,0.8`` on the command line).
+    lo, hi : float, optional
+        Inclusive bounds of a number (of every element of a list).
+    choices : tuple, optional
+        Allowed values of a ``str`` (of every element of a ``strs``; or of any kind).
+    units : str
+        The thesis's scaled units (``t0``, ``d0``, ``m0``, ``"1"`` ...).
+    min_len, max_len : int, optional
+        Allowed lengths of a list.
+    """
+
+    meaning: str
+    kind: str
+    lo: float | None = None
+    hi: float | None = None
+    choices: tuple = ()
+    units: str = "1"
+    min_len: int | None = None
+    max_len: int | None = None
+
+    def allowed(self) -> str:
+        """The allowed values in words (for ``granwave params`` and error messages)."""
+        lengths = ""
+        if self.kind in ("ints", "floats", "strs") and (self.min_len or self.max_len):
+            lengths = f", {self.min_len or 1} to {self.max_len or 'any number of'} values"
+        if self.choices:
+            if self.kind == "strs":
+                return "a list of " + ", ".join(map(repr, self.choices)) + lengths
+            return "one of " + ", ".join(map(repr, self.choices))
+        what = {"int": "an integer", "float": "a number", "bool": "true or false",
+                "str": "a string", "ints": "a list of integers",
+                "floats": "a list of numbers", "strs": "a list of strings"}[self.kind]
+        lo = None if self.lo is None else _num(self.lo)
+        hi = None if self.hi is None else _num(self.hi)
+        if lo is not None and hi is not None:
+            what += f" in [{lo}, {hi}]"
+        elif lo is not None:
+            what += f" >= {lo}"
+        elif hi is not None:
+            what += f" <= {hi}"
+        return what + lengths
+
+
+def _num(x) -> str:
+    return str(int(x)) if float(x).is_integer() and abs(x) < 1e15 else repr(float(x))
 
 
 @dataclass(frozen=True)
@@ -139,6 +217,18 @@ class DatasetSpec:
         Whether the thesis-profile file is committed to the repository (default True). A spec
         with ``committed=False`` is skipped by :func:`verify_all` when its thesis file is
         missing instead of failing.
+    parameters : dict of str -> Param
+        The parameters a user may override (custom datasets, ``granwave params NAME``); every
+        key must be a parameter of both profiles. Empty: the dataset has no custom form.
+    check : callable, optional
+        ``check(params) -> None`` raising ValueError (expected vs found) for combinations the
+        single-parameter ranges cannot express (e.g. realizations a multiple of block_size).
+    variables : dict of str -> dict
+        CF metadata of every data variable and coordinate the reduction stores:
+        ``{"long_name": ..., "units": ..., "symbol": ..., "reference": ...}`` (``units`` in the
+        thesis's scaled units ``t0``, ``d0``, ``m0`` ... or ``"1"``; ``symbol`` the thesis's
+        symbol when it has one; ``reference`` the equation, section or figure). The engine sets
+        them on the reduced dataset (:func:`describe`).
     """
 
     name: str
@@ -154,6 +244,9 @@ class DatasetSpec:
     fingerprint: Sequence[str] | Callable = ()
     figures: tuple = ()
     committed: bool = True
+    parameters: dict = field(default_factory=dict)
+    check: Callable[[dict], None] | None = None
+    variables: dict = field(default_factory=dict)
 
     def params(self, profile: str) -> dict:
         """Parameters of ``profile`` (ValueError naming the available profiles)."""
@@ -308,6 +401,165 @@ def specs() -> list[DatasetSpec]:
 
 
 # ------------------------------------------------------------------------------------------
+# user parameters (custom datasets)
+
+_TRUE, _FALSE = ("true", "yes", "1", "on"), ("false", "no", "0", "off")
+
+
+def _parse_number(spec_name: str, key: str, param: Param, raw, integer: bool):
+    what = f"{spec_name}.{key} must be {param.allowed()}"
+    if isinstance(raw, str):
+        text = raw.strip()
+        try:
+            x = int(text) if integer else float(text)
+        except ValueError:
+            raise ValueError(f"{what}, got {raw!r}") from None
+    elif isinstance(raw, (bool, np.bool_)) or not isinstance(raw, (int, float, np.integer,
+                                                                    np.floating)):
+        raise ValueError(f"{what}, got {raw!r}")
+    elif integer:
+        if isinstance(raw, (float, np.floating)) and not float(raw).is_integer():
+            raise ValueError(f"{what}, got {raw!r}")
+        x = int(raw)
+    else:
+        x = float(raw)
+    if not np.isfinite(x):
+        raise ValueError(f"{what}, got {raw!r}")
+    if (param.lo is not None and x < param.lo) or (param.hi is not None and x > param.hi):
+        raise ValueError(f"{what}, got {raw!r}")
+    return x
+
+
+def _parse_value(spec_name: str, key: str, param: Param, raw):
+    """One value of ``key`` from a command-line string or a Python value, checked."""
+    kind = param.kind
+    what = f"{spec_name}.{key} must be {param.allowed()}"
+    if kind in ("int", "float"):
+        value = _parse_number(spec_name, key, param, raw, kind == "int")
+    elif kind == "bool":
+        if isinstance(raw, (bool, np.bool_)):
+            value = bool(raw)
+        elif isinstance(raw, str) and raw.strip().lower() in _TRUE + _FALSE:
+            value = raw.strip().lower() in _TRUE
+        else:
+            raise ValueError(f"{what}, got {raw!r}")
+    elif kind == "str":
+        if not isinstance(raw, str):
+            raise ValueError(f"{what}, got {raw!r}")
+        value = raw.strip()
+    else:  # ints / floats / strs
+        if isinstance(raw, str):
+            text = raw.strip().strip("[]()")
+            items = [x.strip() for x in text.split(",") if x.strip()]
+        elif isinstance(raw, (list, tuple, np.ndarray)):
+            items = list(np.asarray(raw, dtype=object).ravel())
+        else:
+            raise ValueError(f"{what}, got {raw!r}")
+        if kind == "strs":
+            if not all(isinstance(x, str) for x in items) or (
+                    param.choices and not all(x in param.choices for x in items)):
+                raise ValueError(f"{what}, got {raw!r}")
+            value = list(items)
+        else:
+            value = [_parse_number(spec_name, key, param, x, kind == "ints") for x in items]
+        if not value or (param.min_len and len(value) < param.min_len) or \
+                (param.max_len and len(value) > param.max_len):
+            raise ValueError(f"{what}, got {raw!r} ({len(value)} values)")
+        return value
+    if param.choices and value not in param.choices:
+        raise ValueError(f"{what}, got {raw!r}")
+    return value
+
+
+def parse_setting(text: str) -> tuple[str, str]:
+    """``"key=value"`` -> ``(key, value)`` (the value still a string)."""
+    if not isinstance(text, str) or "=" not in text or not text.partition("=")[0].strip():
+        raise ValueError(f"a setting must be written key=value, got {text!r}")
+    key, _, value = text.partition("=")
+    return key.strip(), value.strip()
+
+
+def check_params(spec: DatasetSpec, overrides: Mapping, profile: str | None = None) -> dict:
+    """The parameters of ``spec`` with ``overrides`` applied to ``profile`` (default
+    :func:`resolve_profile`), every overridden value parsed and checked against its
+    :class:`Param` and the result against ``spec.check``.
+
+    Raises ValueError naming the settable keys (unknown key) or the allowed values (bad value);
+    nothing is computed or written.
+    """
+    profile = resolve_profile(profile)
+    base = spec.params(profile)
+    if not isinstance(overrides, Mapping):
+        raise ValueError(f"params must be a dict of parameter values, got "
+                         f"{type(overrides).__name__}")
+    if overrides and not spec.parameters:
+        raise ValueError(f"dataset {spec.name!r} has no settable parameters (expected none, "
+                         f"got {sorted(overrides)})")
+    out = copy.deepcopy(base)
+    for key, raw in overrides.items():
+        if key not in spec.parameters:
+            raise ValueError(f"dataset {spec.name!r} has no settable parameter {key!r}; "
+                             f"settable: {', '.join(sorted(spec.parameters))}")
+        out[key] = _parse_value(spec.name, key, spec.parameters[key], raw)
+    if spec.check is not None:
+        spec.check(out)
+    canonical_params(out, f"{spec.name} params")
+    return out
+
+
+@dataclass(frozen=True)
+class _Target:
+    """Where one dataset (a profile, or custom parameters) lives and how it is keyed."""
+
+    spec: DatasetSpec
+    label: str          # the profile name, or CUSTOM
+    params: dict
+    key: str
+    path: Path
+    checkpoint: Path
+    overrides: dict
+    base: str           # the profile the overrides apply to
+
+
+#: Overrides active for the body of :func:`using`, by dataset name.
+_USING: dict[str, dict] = {}
+
+
+@contextlib.contextmanager
+def using(overrides: Mapping[str, Mapping]):
+    """For the body of a ``with`` block, :func:`get` / :func:`fetch` of a dataset named in
+    ``overrides`` (``{name: {key: value}}``) without explicit ``params`` use those parameters:
+    this is how figures and claims are drawn and judged on a custom dataset."""
+    saved = dict(_USING)
+    try:
+        for name, ov in overrides.items():
+            check_params(get_spec(name), ov)  # fail before the body
+            _USING[name] = dict(ov)
+        yield
+    finally:
+        _USING.clear()
+        _USING.update(saved)
+
+
+def _target(name: str, profile: str | None, params: Mapping | None, root) -> _Target:
+    profile = resolve_profile(profile)
+    spec = get_spec(name)
+    base = spec.params(profile)
+    overrides = dict(_USING.get(name, {}) if params is None else params)
+    full = check_params(spec, overrides, profile) if overrides else base
+    if canonical_json(full) == canonical_json(base):
+        label, key = profile, spec.key(profile)
+        path = data_root(root) / profile / f"ch{spec.chapter}" / f"{name}.nc"
+        overrides = {}
+    else:
+        overrides = {k: full[k] for k in overrides}  # parsed: 1024, not "1024"
+        label, key = CUSTOM, dataset_key(spec.name, full, spec.model_version)
+        path = data_root(root) / CUSTOM / f"ch{spec.chapter}" / f"{name}-{key}.nc"
+    ckpt = data_root(root) / ".checkpoints" / f"{name}-{label}-{key}"
+    return _Target(spec, label, full, key, path, ckpt, overrides, profile)
+
+
+# ------------------------------------------------------------------------------------------
 # paths
 
 
@@ -343,34 +595,59 @@ def data_root(root: str | os.PathLike | None = None) -> Path:
     return Path.cwd() / "data" / "computed"
 
 
-def data_path(name: str, profile: str | None = None, root=None) -> Path:
-    """``<root>/<profile>/ch<chapter>/<name>.nc`` (``profile=None``: :func:`resolve_profile`)."""
-    profile = resolve_profile(profile)
-    spec = get_spec(name)
-    spec.params(profile)
-    return data_root(root) / profile / f"ch{spec.chapter}" / f"{name}.nc"
+def data_path(name: str, profile: str | None = None, root=None, *, params=None) -> Path:
+    """``<root>/<profile>/ch<chapter>/<name>.nc`` (``profile=None``: :func:`resolve_profile`);
+    with ``params`` (overrides of that profile) ``<root>/custom/ch<chapter>/<name>-<key>.nc``,
+    keyed by the content of the full parameters, so a custom dataset never shadows a profile's
+    file (parameters equal to the profile's are the profile's file)."""
+    return _target(name, profile, params, root).path
 
 
-def checkpoint_path(name: str, profile: str | None = None, root=None) -> Path:
-    """``<root>/.checkpoints/<name>-<profile>-<key>/``."""
-    profile = resolve_profile(profile)
-    spec = get_spec(name)
-    return data_root(root) / ".checkpoints" / f"{name}-{profile}-{spec.key(profile)}"
+def checkpoint_path(name: str, profile: str | None = None, root=None, *, params=None) -> Path:
+    """``<root>/.checkpoints/<name>-<profile or custom>-<key>/``."""
+    return _target(name, profile, params, root).checkpoint
 
 
 # ------------------------------------------------------------------------------------------
 # get
 
 
-def _check(spec: DatasetSpec, profile: str, path: Path):
-    """(state, dataset or None, reason); state in missing / corrupt / stale / fresh."""
+#: Files read in this process: (path, size, mtime, inode, crc of the first and last 64 KiB) ->
+#: Dataset, so that a book page and its claims read each file once; a write changes the key.
+_READ: dict[tuple, xr.Dataset] = {}
+
+
+def _read(path: Path) -> xr.Dataset:
+    """:func:`~granwave_core.store.probe` then :func:`~granwave_core.store.open_checked`, once
+    per file version per process (a deep copy each time: callers may change what they get)."""
+    import zlib
+
+    st = path.stat()
+    with open(path, "rb") as f:  # + the head and tail bytes: timestamps are coarse (ms)
+        head = f.read(65536)
+        f.seek(max(st.st_size - 65536, 0))
+        tail = f.read(65536)
+    key = (str(path.resolve()), st.st_size, st.st_mtime_ns, st.st_ino, zlib.crc32(head),
+           zlib.crc32(tail))
+    ds = _READ.get(key)
+    if ds is None:
+        ds = open_checked(path, digest=probe(path))
+        if len(_READ) >= 64:
+            _READ.pop(next(iter(_READ)))
+        _READ[key] = ds
+    return ds.copy(deep=True)
+
+
+def _check(spec: DatasetSpec, params: dict, path: Path):
+    """(state, dataset or None, reason); state in missing / damaged / stale / fresh. The file
+    is probed in a child process first (:func:`granwave_core.store.probe`), so a damaged file
+    cannot hang the caller."""
     if not path.exists():
         return "missing", None, f"{path} does not exist"
-    params = spec.params(profile)
     try:
-        ds = open_checked(path)
+        ds = _read(path)
     except CorruptDataError as exc:
-        return "corrupt", None, str(exc)
+        return "damaged", None, str(exc)
     try:
         check_fresh(ds, dataset_key(spec.name, params, spec.model_version),
                     model_version=spec.model_version, params_json=canonical_json(params),
@@ -380,12 +657,13 @@ def _check(spec: DatasetSpec, profile: str, path: Path):
     return "fresh", ds, "fresh"
 
 
-def status(name: str, profile: str | None = None, *, root=None) -> str:
-    """State of the file of ``name``: ``"fresh"``, ``"stale"``, ``"corrupt"`` or
-    ``"missing"`` (reads the file, changes nothing)."""
-    profile = resolve_profile(profile)
-    spec = get_spec(name)
-    return _check(spec, profile, data_path(name, profile, root))[0]
+def status(name: str, profile: str | None = None, *, root=None, params=None,
+           reason: bool = False):
+    """State of the file of ``name``: ``"fresh"``, ``"stale"``, ``"damaged"`` or
+    ``"missing"`` (reads the file, changes nothing); ``reason=True``: ``(state, reason)``."""
+    t = _target(name, profile, params, root)
+    state, _, why = _check(t.spec, t.params, t.path)
+    return (state, why) if reason else state
 
 
 def _fp_name(key: str) -> str:
@@ -486,20 +764,94 @@ def _lock(path: Path):
                 d.rmdir()
 
 
-def _build_and_store(spec: DatasetSpec, profile: str, path: Path, run: Run, root) -> None:
-    params = spec.params(profile)
-    ckpt = checkpoint_path(spec.name, profile, root)
-    with _lock(path):
-        ds = build(spec, params, run.replace(checkpoint_dir=ckpt))
-        ds = ds.copy(deep=False)
-        ds.attrs = {**ds.attrs, **provenance(spec.name, params, params.get("seed"),
-                                             spec.model_version, ds.attrs.get("realizations"))}
-        atomic_write_netcdf(ds, path)
-        shutil.rmtree(ckpt, ignore_errors=True)
+def _command(t: _Target) -> str:
+    """The command that computes the target (for the ``history`` attribute)."""
+    if t.label != CUSTOM:
+        return f"granwave compute {t.spec.name} --profile {t.label}"
+    sets = " ".join(f"--set {k}={_setting_text(v)}" for k, v in sorted(t.overrides.items()))
+    return f"granwave compute {t.spec.name} --profile {t.base} {sets}".rstrip()
+
+
+def _setting_text(v) -> str:
+    if isinstance(v, (list, tuple)):
+        return ",".join(map(_setting_text, v))
+    if isinstance(v, bool):
+        return str(v).lower()
+    return str(v)
+
+
+#: Global attributes :func:`describe` writes (CF 2.6.2): a reduction must not use these names.
+CF_GLOBAL = ("Conventions", "title", "source", "references", "comment", "history")
+
+
+def describe(spec: DatasetSpec, ds: xr.Dataset, *, history: str = "") -> xr.Dataset:
+    """``ds`` with the CF metadata of ``spec``: each variable's and coordinate's
+    ``spec.variables`` entry (long_name, units, symbol, reference) as attributes, and the
+    CF global attributes ``Conventions``, ``title``, ``source``, ``references``, ``comment``
+    and (if given) ``history`` beside the provenance (shallow copy; values untouched)."""
+    from granwave_core.thesis_data import THESIS_REFERENCE
+
+    out = ds.copy(deep=False)
+    for name, var in out.variables.items():
+        meta = spec.variables.get(str(name))
+        if meta:
+            var.attrs = {**var.attrs, **{k: v for k, v in meta.items() if v not in (None, "")}}
+    out.attrs = {
+        **out.attrs,
+        "Conventions": "CF-1.10",
+        "title": f"{spec.name}: {spec.description}",
+        "source": f"granwave_core, dataset {spec.name} "
+                  f"(granwave_core/chapters/ch{spec.chapter}/data.py, model {spec.model_version})",
+        "references": THESIS_REFERENCE,
+        "comment": "Quantities are in the thesis's scaled units (the units attribute of each "
+                   "variable: t0, d0, m0 and their combinations; 1 = dimensionless); "
+                   "provenance in the attributes dataset, params, seed, key, git_commit.",
+    }
+    if history:
+        out.attrs["history"] = history
+    return out
+
+
+def _collect_checkpoints(t: _Target) -> None:
+    """Remove checkpoint directories of the same dataset and label with another key (left by
+    an interrupted build under parameters or a model version that no longer exist)."""
+    parent = t.checkpoint.parent
+    if not parent.is_dir():
+        return
+    for d in parent.glob(f"{t.spec.name}-{t.label}-*"):
+        if d != t.checkpoint and d.is_dir() and len(d.name) == len(t.checkpoint.name):
+            log.info("removing the superseded checkpoint directory %s", d)
+            shutil.rmtree(d, ignore_errors=True)
+
+
+def _build_and_store(t: _Target, run: Run) -> None:
+    spec, params = t.spec, t.params
+    with _lock(t.path):
+        if t.label != CUSTOM:
+            _collect_checkpoints(t)
+        start = time.monotonic()
+        ds = build(spec, params, run.replace(checkpoint_dir=t.checkpoint))
+        seconds = time.monotonic() - start
+        taken = sorted(set(CF_GLOBAL) & set(ds.attrs))
+        if taken:
+            raise ValueError(f"reduce of {spec.name!r} sets the CF global attributes {taken}, "
+                             f"which the engine writes (expected none of {list(CF_GLOBAL)})")
+        prov = provenance(spec.name, params, params.get("seed"), spec.model_version,
+                          ds.attrs.get("realizations"))
+        prov["compute_seconds"] = round(seconds, 3)
+        prov["profile"] = t.label
+        if t.label == CUSTOM:
+            prov["overrides"] = canonical_json(t.overrides)
+            prov["base_profile"] = t.base
+        ds = describe(spec, ds, history=f"{prov['created']} {_command(t)} "
+                                         f"({seconds:.1f} s)")
+        ds.attrs = {**ds.attrs, **prov}
+        atomic_write_netcdf(ds, t.path)
+        shutil.rmtree(t.checkpoint, ignore_errors=True)
 
 
 def fetch(name: str, profile: str | None = None, run: Run | None = None, *,
-          recompute: bool = False, root=None) -> tuple[xr.Dataset, str, str]:
+          recompute: bool = False, root=None, params=None) -> tuple[xr.Dataset, str, str]:
     """The dataset ``name`` at ``profile``, loaded if fresh, else (re)computed and stored.
 
     Parameters
@@ -516,48 +868,130 @@ def fetch(name: str, profile: str | None = None, run: Run | None = None, *,
         Recompute even if a fresh file exists.
     root : path, optional
         Data root (default :func:`data_root`).
+    params : dict, optional
+        Overrides of the profile's parameters (keys of ``spec.parameters``, checked by
+        :func:`check_params`): a custom dataset, stored under ``<root>/custom/`` keyed by its
+        content (:func:`data_path`). Default: the overrides of an enclosing :func:`using`.
 
     Returns
     -------
     (xarray.Dataset, action, reason)
         The dataset in memory, read back from the file, with provenance attributes; action is
         ``"loaded"`` or ``"computed"``; reason says why (``"fresh"``, the file is missing,
-        stale, corrupt, or a recompute was requested).
+        stale, damaged, or a recompute was requested).
     """
-    profile = resolve_profile(profile)
     run = _check_run(run)
-    spec = get_spec(name)
-    spec.params(profile)
-    path = data_path(name, profile, root)
+    t = _target(name, profile, params, root)
+    spec, path, label = t.spec, t.path, t.label
     if recompute:
         state, reason = "forced", "recompute requested"
         if path.exists():
-            st, _, why = _check(spec, profile, path)
-            if st == "corrupt":
+            st, _, why = _check(spec, t.params, path)
+            if st == "damaged":
                 log.warning("%s", why)
                 move_aside(path)
     else:
-        state, ds, reason = _check(spec, profile, path)
+        state, ds, reason = _check(spec, t.params, path)
         if state == "fresh":
-            log.debug("%s [%s]: loaded fresh %s", name, profile, path)
+            log.debug("%s [%s]: loaded fresh %s", name, label, path)
             return ds, "loaded", reason
-        if state == "corrupt":
-            log.warning("%s [%s]: corrupt file, recomputing: %s", name, profile, reason)
+        if state == "damaged":
+            log.warning("%s [%s]: damaged file, moved aside and recomputing: %s", name, label,
+                        reason)
             move_aside(path)
         elif state == "stale":
-            log.info("%s [%s]: recomputing, %s", name, profile, reason)
+            log.info("%s [%s]: recomputing, %s", name, label, reason)
         else:
-            log.info("%s [%s]: computing, %s", name, profile, reason)
+            log.info("%s [%s]: computing, %s", name, label, reason)
     if state == "forced":
-        log.info("%s [%s]: recomputing (%s)", name, profile, reason)
-    _build_and_store(spec, profile, path, run, root)
+        log.info("%s [%s]: recomputing (%s)", name, label, reason)
+    _build_and_store(t, run)
     return open_checked(path), "computed", reason
 
 
+def redescribe(name: str, profile: str | None = None, *, root=None) -> Path:
+    """Rewrite the stored file of ``name`` with the current CF metadata of its spec
+    (:func:`describe`) and the current checksum scheme: attributes only -- values, provenance
+    and key are unchanged, and ``history`` records the step. The file must be intact (under the
+    current scheme or the data-only scheme of older files) and fresh; the values read back are
+    checked equal to those read before."""
+    from granwave_core.provenance import git_info
+    from granwave_core.store import check_fresh as _fresh
+
+    t = _target(name, profile, None, root)
+    with _lock(t.path):
+        ds = open_checked(t.path, legacy=True)
+        _fresh(ds, t.key, model_version=t.spec.model_version,
+               params_json=canonical_json(t.params), path=t.path)
+        commit, dirty = git_info()
+        now = time.strftime("%Y-%m-%dT%H:%M:%S+00:00", time.gmtime())
+        old = ds.attrs.get("history") or (
+            f"{ds.attrs.get('created', '?')} granwave compute {name} --profile {t.label} "
+            f"(git {str(ds.attrs.get('git_commit', '?'))[:12]})")
+        step = (f"{now} metadata re-described, checksum re-stamped; values unchanged "
+                f"(granwave_core git {commit[:12]}{' dirty' if dirty == 'true' else ''})")
+        new = describe(t.spec, ds, history=f"{old}\n{step}")
+        atomic_write_netcdf(new, t.path)
+        back = open_checked(t.path)
+        xr.testing.assert_identical(back.drop_attrs(deep=True), ds.drop_attrs(deep=True))
+    return t.path
+
+
+@dataclass(frozen=True)
+class CustomFile:
+    """One file under ``<root>/custom/`` (:func:`custom_files`)."""
+
+    name: str
+    path: Path
+    state: str      # fresh / stale / damaged / unknown dataset
+    settings: str   # the --set options that made it, or ""
+    params: dict
+    overrides: dict = field(default_factory=dict)
+    base: str = ""  # the profile the overrides apply to
+
+
+def custom_files(root=None) -> list[CustomFile]:
+    """The custom datasets stored under ``<root>/custom/``, each with its state: fresh when
+    its key is what the current code gives its stored parameters (and the file name)."""
+    base = data_root(root) / CUSTOM
+    out: list[CustomFile] = []
+    if not base.is_dir():
+        return out
+    every = _all()
+    for path in sorted(base.glob("ch*/*.nc")):
+        name = path.name[: -len(".nc")].rsplit("-", 1)[0]
+        spec, params, settings = every.get(name), {}, ""
+        try:
+            ds = open_checked(path, digest=probe(path))
+        except CorruptDataError:
+            out.append(CustomFile(name, path, "damaged", "", {}))
+            continue
+        try:
+            import json
+
+            params = json.loads(ds.attrs.get("params", "{}"))
+        except ValueError:
+            params = {}
+        try:
+            overrides = json.loads(ds.attrs.get("overrides", "{}"))
+        except ValueError:
+            overrides = {}
+        settings = " ".join(f"--set {k}={_setting_text(v)}" for k, v in sorted(overrides.items()))
+        base_profile = str(ds.attrs.get("base_profile", ""))
+        if spec is None:
+            state = "unknown dataset"
+        else:
+            key = dataset_key(name, params, spec.model_version)
+            state = "fresh" if key == ds.attrs.get("key") and path.name == f"{name}-{key}.nc" \
+                else "stale"
+        out.append(CustomFile(name, path, state, settings, params, overrides, base_profile))
+    return out
+
+
 def get(name: str, profile: str | None = None, run: Run | None = None, *,
-        recompute: bool = False, root=None) -> xr.Dataset:
+        recompute: bool = False, root=None, params=None) -> xr.Dataset:
     """:func:`fetch` returning only the dataset."""
-    return fetch(name, profile, run, recompute=recompute, root=root)[0]
+    return fetch(name, profile, run, recompute=recompute, root=root, params=params)[0]
 
 
 # ------------------------------------------------------------------------------------------
@@ -578,7 +1012,7 @@ def _pick_realizations(n: int, n_check: int, key: str) -> list[int]:
 
 
 def verify(name: str, profile: str | None = None, n_check: int = 3, *,
-           root=None) -> VerifyResult:
+           root=None, params=None) -> VerifyResult:
     """Check that the stored file of ``name`` is what the code computes.
 
     The file must exist, be intact and fresh. Then ``n_check`` realizations (the first, the
@@ -591,12 +1025,10 @@ def verify(name: str, profile: str | None = None, n_check: int = 3, *,
         ``ok``, a one-line ``message`` and ``details`` (realizations checked, max abs
         difference per variable).
     """
-    profile = resolve_profile(profile)
-    spec = get_spec(name)
-    spec.params(profile)
-    path = data_path(name, profile, root)
-    res = dict(name=name, profile=profile)
-    state, ds, reason = _check(spec, profile, path)
+    t = _target(name, profile, params, root)
+    spec, path = t.spec, t.path
+    res = dict(name=name, profile=t.label)
+    state, ds, reason = _check(spec, t.params, path)
     if state != "fresh":
         return VerifyResult(False, f"{state}: {reason}", {"path": str(path)}, **res)
     if not spec.fingerprint:
@@ -615,9 +1047,9 @@ def verify(name: str, profile: str | None = None, n_check: int = 3, *,
         numbers_ = [int(x) for x in ds["realization"].values]
     else:
         numbers_ = list(range(n))
-    pos = _pick_realizations(n, n_check, spec.key(profile))
+    pos = _pick_realizations(n, n_check, t.key)
     realizations = [numbers_[p] for p in pos]
-    got = fingerprint(spec, spec.params(profile), realizations)
+    got = fingerprint(spec, t.params, realizations)
     details = {"path": str(path), "realizations": realizations, "max_abs_diff": {}}
     problems = []
     for k, value in got.items():

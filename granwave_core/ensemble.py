@@ -17,11 +17,28 @@ Reproducibility guards:
 * Every block runs with single-threaded BLAS (OpenBLAS / MKL / BLIS found in the process, via
   ``threadpoolctl`` when installed, else through the libraries' own ``*_set_num_threads``),
   because multi-threaded BLAS may sum in a thread-count dependent order.
-* Worker processes are started with the ``forkserver`` method (``spawn`` where it does not
-  exist): ``fork`` is unsafe in a process that already runs threads (numba, BLAS, tqdm). They
-  run with ``OMP_NUM_THREADS = OPENBLAS_NUM_THREADS = MKL_NUM_THREADS = NUMBA_NUM_THREADS = 1``
-  (and ``numba.set_num_threads(1)`` when numba is already loaded), so ``workers`` processes use
+* Worker processes are started with the ``spawn`` method: ``fork`` is unsafe in a process
+  that already runs threads (numba, BLAS, tqdm), and unlike ``forkserver`` the workers are
+  children of this process, so they can die with it (below). They run with
+  ``OMP_NUM_THREADS = OPENBLAS_NUM_THREADS = MKL_NUM_THREADS = NUMBA_NUM_THREADS = 1`` (and
+  ``numba.set_num_threads(1)`` when numba is already loaded), so ``workers`` processes use
   ``workers`` cores.
+
+Faults end cleanly:
+
+* Workers die with the process that started them: each one asks the kernel for SIGKILL when
+  its parent exits (``prctl(PR_SET_PDEATHSIG)``, Linux; it works while the worker is inside a
+  long numba or LAPACK call) and runs a watchdog thread that calls ``os._exit`` when the parent
+  exits (``pidfd`` or polling; other systems), so a ``kill -9`` of the parent leaves no worker
+  and no resource tracker behind.
+* :func:`signals_as_interrupt` turns SIGTERM (and SIGINT) into :class:`Interrupted`, a
+  ``KeyboardInterrupt``; :func:`run_blocks` then stops, terminates its workers, waits for them
+  (bounded) and raises :class:`Interrupted` saying how many blocks are checkpointed, with
+  ``exit_code`` 130 (SIGINT) or 143 (SIGTERM).
+* A dask run fails with a ValueError when the cluster has had no live worker for
+  ``Run.worker_timeout`` seconds (its futures are cancelled) instead of waiting forever;
+  ``dask_client("local:N")`` listens on 127.0.0.1 only and keeps its scratch space in a
+  temporary directory removed on exit.
 
 Checkpoints: with ``checkpoint_dir`` each finished block is written atomically (temporary file
 + ``os.replace``) as ``block-00012.npz`` together with its realization range and a signature of
@@ -48,8 +65,12 @@ import numbers
 import os
 import pickle
 import re
+import select
 import signal
 import sys
+import tempfile
+import threading
+import time
 import uuid
 from collections.abc import Callable, Mapping
 from pathlib import Path
@@ -57,7 +78,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["Run", "realization_rng", "block_ranges", "run_blocks", "blas_single_thread",
-           "dask_client"]
+           "dask_client", "Interrupted", "signals_as_interrupt"]
 
 log = logging.getLogger("granwave")
 
@@ -193,14 +214,127 @@ def blas_single_thread():
                 setter(max(n, 1))
 
 
-def _worker_init() -> None:
-    """Worker process initializer: parent handles Ctrl-C; one thread per worker."""
+def _worker_init(parent: int | None = None) -> None:
+    """Worker process initializer: parent handles Ctrl-C; one thread per worker; the worker
+    dies with the process ``parent`` that started the pool (:func:`_die_with`)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     for var in _THREAD_ENV:
         os.environ[var] = "1"
     if "numba" in sys.modules:
         with contextlib.suppress(Exception):
             sys.modules["numba"].set_num_threads(1)
+    if parent is not None:
+        _die_with(parent)
+
+
+_PR_SET_PDEATHSIG = 1  # <linux/prctl.h>
+
+
+def _die_with(parent: int) -> None:
+    """End this worker when the process ``parent`` that started it ends, even by ``kill -9``.
+
+    Two guards: the kernel sends SIGKILL when the parent exits (``prctl(PR_SET_PDEATHSIG)``,
+    Linux: effective even while the worker holds the GIL in a long C call); and a daemon thread
+    waits for ``parent`` (:func:`_wait_for_exit`) and calls ``os._exit`` (other systems).
+    A parent gone before the guard was set is seen by ``os.getppid() != parent``.
+    """
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(Exception):
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGKILL))
+    if os.getppid() != parent:
+        os._exit(1)
+    threading.Thread(target=_exit_after, args=(parent,), name="granwave-parent-watch",
+                     daemon=True).start()
+
+
+def _exit_after(pid: int) -> None:
+    _wait_for_exit(pid)
+    os._exit(1)
+
+
+def _wait_for_exit(pid: int, poll: float = 0.5) -> None:
+    """Return when process ``pid`` has exited: a ``pidfd`` becomes readable (Linux >= 5.3, not
+    fooled by pid reuse), else ``os.kill(pid, 0)`` every ``poll`` seconds."""
+    try:
+        fd = os.pidfd_open(pid)
+    except ProcessLookupError:
+        return
+    except (AttributeError, OSError):
+        fd = None
+    if fd is not None:
+        select.select([fd], [], [])
+        os.close(fd)
+        return
+    while True:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return
+        except PermissionError:
+            pass
+        time.sleep(poll)
+
+
+# ------------------------------------------------------------------------------------------
+# interrupts
+
+
+class Interrupted(KeyboardInterrupt):
+    """A run stopped by SIGINT or SIGTERM. A ``KeyboardInterrupt`` (``except
+    KeyboardInterrupt`` catches it); ``signum`` is the signal and ``exit_code`` the shell's
+    ``128 + signum`` (130 for SIGINT, 143 for SIGTERM). :func:`run_blocks` raises it with a
+    one-line message saying how many blocks are checkpointed."""
+
+    def __init__(self, signum: int = signal.SIGINT, message: str = ""):
+        self.signum = int(signum)
+        self.exit_code = 128 + self.signum
+        super().__init__(message or f"interrupted by {signal.Signals(self.signum).name}")
+
+    def __reduce__(self):
+        return type(self), (self.signum, str(self))
+
+
+@contextlib.contextmanager
+def signals_as_interrupt():
+    """Context manager: in the body, SIGTERM and SIGINT raise :class:`Interrupted` in the main
+    thread (so ``finally`` clauses run, workers are stopped and checkpoints kept); the previous
+    handlers are restored on exit.
+
+    The first signal raises; a second one during the clean-up ends the process at once with
+    the signal's default action (the workers die with it). A signal that was ignored
+    (``SIG_IGN``, e.g. SIGINT of a background job) stays ignored. Outside the main thread the
+    body runs unchanged (Python delivers signals to the main thread only).
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    fired: list[int] = []
+
+    def handler(signum, frame):
+        if fired:  # impatient second signal: give up the orderly stop
+            signal.signal(signum, signal.SIG_DFL)
+            os.kill(os.getpid(), signum)
+            return
+        fired.append(signum)
+        raise Interrupted(signum)
+
+    previous = {}
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        if signal.getsignal(sig) is not signal.SIG_IGN:
+            previous[sig] = signal.signal(sig, handler)
+    try:
+        yield
+    finally:
+        for sig, old in previous.items():
+            signal.signal(sig, old)
+
+
+def _interrupted(exc: KeyboardInterrupt, n_done: int, n_blocks: int, checkpointed: bool,
+                 desc: str) -> Interrupted:
+    """The :class:`Interrupted` that :func:`run_blocks` raises for ``exc``."""
+    kept = (f"{n_done} of {n_blocks} blocks checkpointed, rerun to resume" if checkpointed
+            else f"{n_done} of {n_blocks} blocks were done, none kept (no checkpoint directory)")
+    return Interrupted(getattr(exc, "signum", signal.SIGINT), f"{desc}: interrupted; {kept}")
 
 
 # ------------------------------------------------------------------------------------------
@@ -330,8 +464,7 @@ def _load_block(path: Path, blk: range, sig: str) -> dict | None:
 def _mp_context():
     import multiprocessing as mp
 
-    methods = mp.get_all_start_methods()
-    return mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+    return mp.get_context("spawn")  # workers are our children: they die with us (_die_with)
 
 
 def _run_serial(func, todo, kwargs, on_done) -> None:
@@ -349,7 +482,7 @@ def _run_processes(func, todo, kwargs, workers, on_done) -> None:
             f"with workers > 1 the block function must be a module-level function, "
             f"got {func!r} ({type(exc).__name__}: {exc})") from None
     ex = ProcessPoolExecutor(max_workers=min(workers, len(todo)), mp_context=_mp_context(),
-                             initializer=_worker_init)
+                             initializer=_worker_init, initargs=(os.getpid(),))
     interrupted = False
     try:
         pending = {ex.submit(_call_block, func, blk, kwargs): i for i, blk in todo}
@@ -372,15 +505,36 @@ def _run_processes(func, todo, kwargs, workers, on_done) -> None:
             raise error
     except KeyboardInterrupt:
         interrupted = True
-        for proc in list(getattr(ex, "_processes", {}).values()):
-            with contextlib.suppress(Exception):
-                proc.terminate()
+        _stop_workers(ex)
         raise
     finally:
         ex.shutdown(wait=not interrupted, cancel_futures=True)
+        if interrupted:  # the manager thread ends once the workers are gone; bounded anyway
+            manager = getattr(ex, "_executor_manager_thread", None)
+            if manager is not None:
+                manager.join(_STOP_TIMEOUT)
 
 
-def _run_dask(func, todo, kwargs, scheduler, on_done) -> None:
+_STOP_TIMEOUT = 5.0  # seconds a worker gets to end after SIGTERM before SIGKILL
+
+
+def _stop_workers(ex) -> None:
+    """Terminate the worker processes of ``ex`` and wait for them (bounded): SIGTERM, up to
+    :data:`_STOP_TIMEOUT` seconds, then SIGKILL."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.terminate()
+    deadline = time.monotonic() + _STOP_TIMEOUT
+    for proc in procs:
+        with contextlib.suppress(Exception):
+            proc.join(max(deadline - time.monotonic(), 0.0))
+            if proc.is_alive():
+                proc.kill()
+                proc.join(1.0)
+
+
+def _run_dask(func, todo, kwargs, scheduler, on_done, worker_timeout: float) -> None:
     try:
         import distributed
     except ImportError as exc:  # pragma: no cover
@@ -401,8 +555,15 @@ def _run_dask(func, todo, kwargs, scheduler, on_done) -> None:
         futures = [client.submit(_call_block_dask, func, blk, kwargs, pure=False,
                                  key=f"granwave-block-{tag}-{i:05d}") for i, blk in todo]
         index = {f.key: i for f, (i, _) in zip(futures, todo)}
-        for fut in distributed.as_completed(futures):
-            on_done(index[fut.key], fut.result())
+        done = distributed.as_completed(futures)
+        idle = _IdleWatch(client, worker_timeout)
+        while not done.is_empty():
+            batch = done.next_batch(block=False)
+            for fut in batch:
+                on_done(index[fut.key], idle.result(fut))
+            if not batch:
+                idle.check()
+                time.sleep(0.05)
     except BaseException:
         with contextlib.suppress(Exception):
             client.cancel(futures)
@@ -410,6 +571,41 @@ def _run_dask(func, todo, kwargs, scheduler, on_done) -> None:
     finally:
         if own:
             client.close()
+
+
+class _IdleWatch:
+    """Raises ValueError from :meth:`check` once the cluster of ``client`` has had no live
+    worker for ``timeout`` seconds (asked of the scheduler at most every ``timeout / 4``,
+    at most every second)."""
+
+    def __init__(self, client, timeout: float):
+        self.client, self.timeout = client, timeout
+        self.every = min(1.0, timeout / 4)
+        self.next = 0.0
+        self.since = None  # when no worker was first seen
+
+    def result(self, fut):
+        """``fut.result()`` of a finished future. A result lost with a dead worker before it
+        was fetched is computed again if there is a live worker, else :meth:`check` fails
+        (after at most twice the timeout)."""
+        while True:
+            try:
+                return fut.result(timeout=self.timeout)
+            except TimeoutError:
+                self.check()
+
+    def check(self) -> None:
+        now = time.monotonic()
+        if now < self.next:
+            return
+        self.next = now + self.every
+        if self.client.nthreads():
+            self.since = None
+        elif self.since is None:
+            self.since = now
+        elif now - self.since >= self.timeout:
+            raise ValueError(f"no live dask worker at {self.client.scheduler.address} for "
+                             f"{self.timeout:g} s (expected >= 1 worker, found 0)")
 
 
 _LOCAL_RE = re.compile(r"^local:(\d+)$")
@@ -446,7 +642,9 @@ def dask_client(address: str, *, timeout: float = 10.0):
         ``"tcp://host:port"`` (any dask protocol ``proto://...``): connect to a running
         scheduler (``dask scheduler``, with workers started by ``dask worker tcp://...``).
         ``"local:N"``: start a ``distributed.LocalCluster`` of ``N`` worker processes with one
-        thread each (and ``OMP/OPENBLAS/MKL/NUMBA_NUM_THREADS=1``), dashboard on a free port.
+        thread each (and ``OMP/OPENBLAS/MKL/NUMBA_NUM_THREADS=1``); scheduler, workers and
+        dashboard (a free port) listen on 127.0.0.1 only, and the workers' scratch space is a
+        temporary directory removed on exit.
     timeout : float
         Seconds to wait for the connection (> 0).
 
@@ -461,39 +659,50 @@ def dask_client(address: str, *, timeout: float = 10.0):
         ``address`` within ``timeout`` (the message names the address).
     """
     kind, n = _parse_address(address)
-    if isinstance(timeout, bool) or not isinstance(timeout, numbers.Real) \
-            or not timeout > 0 or not np.isfinite(timeout):
-        raise ValueError(f"timeout must be a finite number > 0, got {timeout!r}")
+    timeout = _positive_seconds("timeout", timeout)
     try:
+        import dask
         import distributed
     except ImportError as exc:  # pragma: no cover
         raise ValueError(f"scheduler {address!r} needs the 'distributed' package "
                          "(pip install granwave_core[dask])") from exc
-    cluster = client = None
-    try:
-        if kind == "local":
-            cluster = distributed.LocalCluster(
-                n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
-                env={v: "1" for v in _THREAD_ENV})
-            client = distributed.Client(cluster, timeout=timeout)
-            client.wait_for_workers(n, timeout=max(timeout, 60.0))  # all N, not the first
-        else:
-            client = distributed.Client(address, timeout=timeout)
-    except (OSError, TimeoutError) as exc:
-        for obj in (client, cluster):
-            if obj is not None:
-                with contextlib.suppress(Exception):
-                    obj.close()
-        raise ValueError(f"cannot connect to the dask scheduler at {address!r} within "
-                         f"{timeout:g} s ({type(exc).__name__}: {exc})") from None
-    try:
+    with contextlib.ExitStack() as stack:  # closed in reverse: client, cluster, scratch
+        try:
+            if kind == "local":
+                scratch = stack.enter_context(tempfile.TemporaryDirectory(
+                    prefix="granwave-dask-", ignore_cleanup_errors=True))
+                stack.enter_context(dask.config.set({"temporary-directory": scratch}))
+                cluster = stack.enter_context(_closing(distributed.LocalCluster(
+                    n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
+                    dashboard_address="127.0.0.1:0", local_directory=scratch,
+                    env={v: "1" for v in _THREAD_ENV})))
+                client = stack.enter_context(_closing(distributed.Client(cluster,
+                                                                         timeout=timeout)))
+                client.wait_for_workers(n, timeout=max(timeout, 60.0))  # all N, not the first
+            else:
+                client = stack.enter_context(_closing(distributed.Client(address,
+                                                                         timeout=timeout)))
+        except (OSError, TimeoutError) as exc:
+            raise ValueError(f"cannot connect to the dask scheduler at {address!r} within "
+                             f"{timeout:g} s ({type(exc).__name__}: {exc})") from None
         yield client
+
+
+@contextlib.contextmanager
+def _closing(obj):
+    """``obj`` for the body, then ``obj.close()`` (errors while closing are ignored)."""
+    try:
+        yield obj
     finally:
         with contextlib.suppress(Exception):
-            client.close()
-        if cluster is not None:
-            with contextlib.suppress(Exception):
-                cluster.close()
+            obj.close()
+
+
+def _positive_seconds(name: str, x) -> float:
+    if isinstance(x, (bool, np.bool_)) or not isinstance(x, numbers.Real) \
+            or not np.isfinite(x) or not x > 0:
+        raise ValueError(f"{name} must be a finite number > 0, got {x!r}")
+    return float(x)
 
 
 def _resolve_scheduler(scheduler, workers: int):
@@ -524,18 +733,23 @@ class Run:
         Where finished blocks are checkpointed (None: no checkpoints).
     progress : bool
         Show a tqdm progress bar over blocks (stderr).
+    worker_timeout : float
+        Seconds a dask run waits while its cluster has no live worker before it fails with a
+        ValueError (its futures cancelled); finite and > 0. Not used by the local schedulers.
     """
 
     workers: int = 1
     scheduler: object = None
     checkpoint_dir: str | os.PathLike | None = None
     progress: bool = True
+    worker_timeout: float = 60.0
 
     def __post_init__(self):
         w = self.workers
         if isinstance(w, bool) or not isinstance(w, (numbers.Integral, np.integer)) or int(w) < 1:
             raise ValueError(f"workers must be an integer >= 1, got {w!r}")
         _resolve_scheduler(self.scheduler, int(w))  # ValueError now, not inside a build
+        _positive_seconds("worker_timeout", self.worker_timeout)
 
     def replace(self, **changes) -> Run:
         """A copy with ``changes`` applied."""
@@ -632,7 +846,13 @@ def run_blocks(func: Callable[..., Mapping], n_realizations: int, *, block_size:
             elif mode == "processes":
                 _run_processes(func, todo, kwargs, workers, on_done)
             else:
-                _run_dask(func, todo, kwargs, scheduler, on_done)
+                _run_dask(func, todo, kwargs, scheduler, on_done, float(run.worker_timeout))
+    except KeyboardInterrupt as exc:  # SIGINT, or SIGTERM under signals_as_interrupt()
+        # what a rerun loads (a block saved just before the interrupt is on disk, not here)
+        done = sum(r is not None or (ckpt is not None and _load_block(
+            _block_path(ckpt, i), blocks[i], sig) is not None) for i, r in enumerate(results))
+        raise _interrupted(exc, done, len(blocks), ckpt is not None,
+                           desc or _func_name(func)) from exc
     finally:
         bar.close()
     return _concatenate(results, blocks, func)

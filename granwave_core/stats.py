@@ -19,7 +19,9 @@ __all__ = ["jackknife_blocks", "jackknife_se", "paired_se", "combined_se"]
 
 
 def jackknife_blocks(block_sums: np.ndarray, block_counts: np.ndarray) -> np.ndarray:
-    """Delete-one-block means ``(S - S_b) / (R - R_b)`` for every block ``b`` (axis 0).
+    """Delete-one-block means ``(S - S_b) / (R - R_b)`` for every block ``b`` (axis 0): the
+    jackknife replicates (Efron & Tibshirani 1993, *An Introduction to the Bootstrap*, Sect.
+    11.2) with blocks of realizations in place of single observations.
 
     Parameters
     ----------
@@ -41,7 +43,7 @@ def jackknife_blocks(block_sums: np.ndarray, block_counts: np.ndarray) -> np.nda
 
 def jackknife_se(replicates: np.ndarray, axis: int = 0) -> np.ndarray:
     """Jackknife standard error ``sqrt((B-1)/B * sum_b (f_b - mean f)^2)`` from B delete-one
-    replicates along ``axis``."""
+    replicates along ``axis`` (Efron & Tibshirani 1993, Sect. 11.2)."""
     replicates = np.asarray(replicates, dtype=float)
     b = replicates.shape[axis]
     mean = np.mean(replicates, axis=axis, keepdims=True)
@@ -50,7 +52,8 @@ def jackknife_se(replicates: np.ndarray, axis: int = 0) -> np.ndarray:
 
 def paired_se(replicates_a: np.ndarray, replicates_b: np.ndarray, axis: int = 0) -> np.ndarray:
     """Jackknife SE of ``a - b`` for two quantities computed on the same realizations, from
-    the replicates of the difference (not from the two SEs)."""
+    the replicates of the difference (not from the two SEs): :func:`jackknife_se` (Efron &
+    Tibshirani 1993, Sect. 11.2) of the difference."""
     return jackknife_se(np.asarray(replicates_a, float) - np.asarray(replicates_b, float), axis)
 
 

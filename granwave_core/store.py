@@ -8,9 +8,16 @@ integrity checks make a corrupted or truncated file fail loudly instead of being
    encoding ``{"zlib": True, "complevel": 4, "fletcher32": True}`` to ``h5py``). Strings are
    stored as character arrays (``dtype="S1"``) so that they can be filtered too. HDF5 cannot
    filter 0-d (scalar) variables.
-2. A sha256 of the raw stored contents of every HDF5 dataset (name, dtype, shape, bytes), read
-   back with ``h5py`` right after writing and stored as the global attribute
-   ``granwave_sha256``. It covers what the filters cannot: scalars and dimension variables.
+2. A sha256 (``granwave_sha256``) of everything stored that changes what is read: the raw
+   contents of every HDF5 dataset (name, dtype, shape, bytes), every attribute of every
+   dataset and of the file (``params``, ``seed``, ``scale_factor``, ``_FillValue``, units,
+   ...), and the dimension scales attached to each dataset (dims and coordinates), read back
+   with ``h5py`` right after writing (:func:`raw_checksum`). It covers what the filters
+   cannot: scalars, dimension variables and attributes edited in place.
+
+Reading is bounded (:func:`probe`): the integrity check runs first in a forked child process
+with a time limit, so a damaged HDF5 header that would make the library loop is reported as
+damaged instead of hanging the reader.
 
 :func:`atomic_write_netcdf` writes to a temporary file in the target directory, adds the
 checksum, fsyncs and renames it over the target (``os.replace``), so a reader sees the old file
@@ -46,6 +53,10 @@ __all__ = [
     "open_fresh",
     "move_aside",
     "raw_checksum",
+    "data_checksum",
+    "probe",
+    "remove_stale_temporaries",
+    "CHECKSUM_SCHEME",
 ]
 
 log = logging.getLogger("granwave")
@@ -53,8 +64,14 @@ log = logging.getLogger("granwave")
 #: HDF5 filters applied to every variable with at least one dimension.
 ENCODING = {"zlib": True, "complevel": 4, "fletcher32": True}
 
-#: Global attribute holding the sha256 of the raw stored data.
+#: Global attribute holding the sha256 of the raw stored data and attributes.
 CHECKSUM_ATTR = "granwave_sha256"
+
+#: Prefix of the checksum value: which contents it covers (v2: data, attributes, dimensions).
+CHECKSUM_SCHEME = "v2"
+
+#: Seconds a file may take to open and check in :func:`probe` (``$GRANWAVE_OPEN_TIMEOUT``).
+OPEN_TIMEOUT = 30.0
 
 # encoding keys that carry meaning (kept from a variable's own encoding); storage-layout keys
 # such as chunksizes / contiguous / source from a previously opened file are dropped.
@@ -129,15 +146,30 @@ def _canonical_bytes(a: np.ndarray) -> bytes:
     return np.ascontiguousarray(a).tobytes()
 
 
+def _feed_attrs(h, where: str, attrs) -> None:
+    """Every attribute of one HDF5 object, sorted by name, except the checksum itself and the
+    object references of the dimension-scale bookkeeping (covered by the scale names)."""
+    for k in sorted(attrs.keys()):
+        if k in (CHECKSUM_ATTR, "DIMENSION_LIST", "REFERENCE_LIST"):
+            continue
+        a = np.asarray(attrs[k])
+        if a.dtype.kind == "O" and a.size and not isinstance(a.ravel()[0], (str, bytes)):
+            continue  # other object references
+        h.update(f"@{where}|{k}|{a.dtype.kind}{a.dtype.itemsize}|{a.shape}|".encode())
+        h.update(_canonical_bytes(a))
+
+
 def raw_checksum(path: str | os.PathLike) -> str:
-    """sha256 (hex) of the raw stored contents of every HDF5 dataset in the file at ``path``.
+    """``"v2:" +`` sha256 (hex) of the raw stored contents, attributes and dimension scales of
+    every HDF5 dataset in the file at ``path``, and of the file's own attributes.
 
     Reading every dataset also runs the HDF5 filters, so a fletcher32 mismatch raises here.
     """
     import h5py
 
-    h = hashlib.sha256()
+    h = hashlib.sha256(f"granwave-checksum-{CHECKSUM_SCHEME}\n".encode())
     with h5py.File(path, "r") as f:
+        _feed_attrs(h, "/", f.attrs)
         names: list[str] = []
         f.visititems(lambda n, obj: names.append(n) if isinstance(obj, h5py.Dataset) else None)
         for n in sorted(names):
@@ -146,7 +178,10 @@ def raw_checksum(path: str | os.PathLike) -> str:
             a = np.asarray(a)
             h.update(f"{n}|{a.dtype.kind}{a.dtype.itemsize}|{a.shape}|".encode())
             h.update(_canonical_bytes(a))
-    return h.hexdigest()
+            _feed_attrs(h, n, d.attrs)
+            scales = [[s.name for s in dim.values()] for dim in d.dims]
+            h.update(f"dims|{n}|{scales}|".encode())
+    return f"{CHECKSUM_SCHEME}:{h.hexdigest()}"
 
 
 def _fsync_dir(directory: Path) -> None:
@@ -203,12 +238,105 @@ def atomic_write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     for name, var in out.variables.items():
         var.attrs = {k: _nc_attr(f"{name}.{k}", v) for k, v in var.attrs.items()}
     encoding = {name: _var_encoding(var) for name, var in out.variables.items()}
-    with atomic_path(path) as tmp:
-        out.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
-        digest = raw_checksum(tmp)
-        with h5netcdf.File(tmp, "a") as f:
-            f.attrs[CHECKSUM_ATTR] = digest
+    for d in out.dims:  # CF 2.5.1: no _FillValue on a coordinate variable
+        if d in encoding and out[d].dtype.kind in "fc":
+            encoding[d]["_FillValue"] = None
+    remove_stale_temporaries(path)
+    _check_free_space(path, out)
+    try:
+        with atomic_path(path) as tmp:
+            out.to_netcdf(tmp, engine="h5netcdf", encoding=encoding)
+            digest = raw_checksum(tmp)
+            with h5netcdf.File(tmp, "a") as f:
+                f.attrs[CHECKSUM_ATTR] = digest
+    except OSError as exc:
+        raise _write_error(path, out, exc) from None
+    except Exception as exc:  # h5py reports a full disk as its own error types
+        if "space" in str(exc).lower() or "errno = 28" in str(exc):
+            raise _write_error(path, out, exc) from None
+        raise
     return path
+
+
+def _check_free_space(path: Path, ds: xr.Dataset) -> None:
+    """Refuse a write the file system cannot hold before HDF5 starts it (the library may crash
+    on a full disk instead of reporting it): free space must exceed the uncompressed size of
+    the data plus 1 MB."""
+    import errno
+    import shutil
+
+    need = int(sum(v.nbytes for v in ds.variables.values())) + 2**20
+    where = path.parent if path.parent.exists() else next(
+        (d for d in path.parents if d.exists()), Path.cwd())
+    try:
+        free = shutil.disk_usage(where).free
+    except OSError:
+        return
+    if free < need:
+        raise OSError(errno.ENOSPC, f"cannot write {path}: no space left on the device (need up "
+                                    f"to {need / 1e6:.1f} MB, free {free / 1e6:.1f} MB); the "
+                                    "previous file, if any, is unchanged")
+
+
+def _write_error(path: Path, ds: xr.Dataset, exc: BaseException) -> OSError:
+    """One-line OSError for a failed write: the path, the cause, and for a full disk the free
+    space there against the (uncompressed) size of the data."""
+    import errno
+    import shutil
+
+    need = int(sum(v.nbytes for v in ds.variables.values()))
+    try:
+        free = shutil.disk_usage(path.parent if path.parent.exists() else Path.cwd()).free
+    except OSError:
+        free = None
+    code = getattr(exc, "errno", None)
+    full = code == errno.ENOSPC or "space" in str(exc).lower() or "errno = 28" in str(exc)
+    if full:
+        have = "unknown" if free is None else f"{free / 1e6:.1f} MB"
+        msg = (f"cannot write {path}: no space left on the device (need up to "
+               f"{need / 1e6:.1f} MB, free {have}); the previous file, if any, is unchanged")
+        return OSError(errno.ENOSPC, msg)
+    why = getattr(exc, "strerror", None) or str(exc).splitlines()[0]
+    return OSError(code or errno.EIO, f"cannot write {path}: {why}; the previous file, if any, "
+                                      "is unchanged")
+
+
+_TMP_RE = None
+
+
+def remove_stale_temporaries(path: str | os.PathLike) -> list[Path]:
+    """Remove the temporary files ``.<name>.tmp-<pid>-<hex>`` beside ``path`` left by a
+    process that is gone (killed during a write); a live writer's file is kept."""
+    import re
+
+    global _TMP_RE
+    if _TMP_RE is None:
+        _TMP_RE = re.compile(r"^\.(?P<name>.+)\.tmp-(?P<pid>\d+)-[0-9a-f]{8}$")
+    path = Path(path)
+    removed = []
+    if not path.parent.is_dir():
+        return removed
+    for f in path.parent.iterdir():
+        m = _TMP_RE.match(f.name)
+        if not m or m.group("name") != path.name:
+            continue
+        pid = int(m.group("pid"))
+        if pid != os.getpid() and not _pid_alive(pid):
+            with contextlib.suppress(OSError):
+                f.unlink()
+                removed.append(f)
+                log.info("removed %s, left by the dead process %d", f.name, pid)
+    return removed
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError):
+        return True
+    return True
 
 
 # ------------------------------------------------------------------------------------------
@@ -221,7 +349,26 @@ def _py_attr(v):
     return v
 
 
-def open_checked(path: str | os.PathLike, *, require_checksum: bool = True) -> xr.Dataset:
+def data_checksum(path) -> str:
+    """sha256 (hex) of the stored arrays only (name, dtype, shape, bytes): equal for two files
+    that hold the same values whatever their attributes (creation time, history), so it is
+    what comparisons of recomputed data use. It was also the whole checksum of files written
+    before attributes were covered (read by :func:`open_checked` with ``legacy=True``)."""
+    import h5py
+
+    h = hashlib.sha256()
+    with h5py.File(path, "r") as f:
+        names: list[str] = []
+        f.visititems(lambda n, obj: names.append(n) if isinstance(obj, h5py.Dataset) else None)
+        for n in sorted(names):
+            a = np.asarray(f[n][()])
+            h.update(f"{n}|{a.dtype.kind}{a.dtype.itemsize}|{a.shape}|".encode())
+            h.update(_canonical_bytes(a))
+    return h.hexdigest()
+
+
+def open_checked(path: str | os.PathLike, *, require_checksum: bool = True,
+                 legacy: bool = False, digest: str | None = None) -> xr.Dataset:
     """Open a dataset file, load it completely into memory, close it, check its integrity.
 
     Parameters
@@ -230,6 +377,11 @@ def open_checked(path: str | os.PathLike, *, require_checksum: bool = True) -> x
         File written by :func:`atomic_write_netcdf`.
     require_checksum : bool
         Treat a file without the ``granwave_sha256`` attribute as corrupt (default).
+    legacy : bool
+        Also accept the data-only checksum of files written before attributes were covered
+        (to re-stamp them, :func:`granwave_core.datasets.redescribe`); never for reading data.
+    digest : str, optional
+        The file's checksum as :func:`probe` just computed it (not recomputed here).
 
     Returns
     -------
@@ -256,7 +408,13 @@ def open_checked(path: str | os.PathLike, *, require_checksum: bool = True) -> x
                 raise CorruptDataError(f"{path}: no {CHECKSUM_ATTR} attribute (not written by "
                                        "granwave_core.store, or damaged)")
         else:
-            actual = raw_checksum(path)
+            actual = digest or raw_checksum(path)
+            if legacy and ":" not in str(stored):
+                actual = data_checksum(path)
+            elif not str(stored).startswith(f"{CHECKSUM_SCHEME}:"):
+                raise CorruptDataError(
+                    f"{path}: checksum of another scheme (expected {CHECKSUM_SCHEME}: data, "
+                    f"attributes and dimensions; found {str(stored)[:12]}...)")
             if str(stored) != actual:
                 raise CorruptDataError(
                     f"{path}: data checksum mismatch (stored {stored}, computed {actual})")
@@ -268,6 +426,94 @@ def open_checked(path: str | os.PathLike, *, require_checksum: bool = True) -> x
     for var in ds.variables.values():
         var.attrs = {k: _py_attr(v) for k, v in var.attrs.items()}
     return ds
+
+
+def _open_timeout() -> float:
+    env = os.environ.get("GRANWAVE_OPEN_TIMEOUT")
+    if env:
+        try:
+            t = float(env)
+        except ValueError:
+            raise ValueError(f"GRANWAVE_OPEN_TIMEOUT must be a number of seconds > 0, got "
+                             f"{env!r}") from None
+        if not t > 0:
+            raise ValueError(f"GRANWAVE_OPEN_TIMEOUT must be > 0, got {env!r}")
+        return t
+    return OPEN_TIMEOUT
+
+
+def probe(path: str | os.PathLike, timeout: float | None = None) -> str | None:
+    """Read every HDF5 object, attribute and chunk of ``path`` (:func:`raw_checksum`) within
+    ``timeout`` seconds in a forked child process, so a damaged file that makes HDF5 loop
+    cannot hang this process; return the checksum the child computed (pass it to
+    :func:`open_checked` as ``digest`` to skip computing it twice).
+
+    Raises :class:`CorruptDataError` (with the child's reason, or "did not finish within
+    T s") or FileNotFoundError. Where ``fork`` is unavailable nothing is checked (None).
+    """
+    import select
+    import signal
+
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"no dataset file at {path}")
+    timeout = _open_timeout() if timeout is None else float(timeout)
+    if not hasattr(os, "fork"):  # pragma: no cover
+        return None
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # child: check, report, exit without running the parent's cleanup
+        code = 0
+        try:
+            os.close(r)
+            try:
+                msg = b"ok:" + raw_checksum(path).encode()
+            except BaseException as exc:  # noqa: BLE001 - reported to the parent
+                msg = (f"{path}: cannot be read ({type(exc).__name__}: {exc})".encode(
+                    "utf-8", "replace")[:4000])
+                code = 1
+            os.write(w, msg)
+        finally:
+            os._exit(code)
+    os.close(w)
+    try:
+        chunks = []
+        deadline = _monotonic() + timeout
+        while True:
+            left = deadline - _monotonic()
+            if left <= 0:
+                with contextlib.suppress(ProcessLookupError):
+                    os.kill(pid, signal.SIGKILL)
+                os.waitpid(pid, 0)
+                raise CorruptDataError(f"{path}: reading did not finish within {timeout:g} s "
+                                       "(a damaged HDF5 structure; expected a readable file)")
+            ready, _, _ = select.select([r], [], [], min(left, 1.0))
+            if ready:
+                b = os.read(r, 65536)
+                if not b:
+                    break
+                chunks.append(b)
+        _, status = os.waitpid(pid, 0)
+    finally:
+        os.close(r)
+    msg = b"".join(chunks).decode("utf-8", "replace")
+    if os.WIFEXITED(status) and os.WEXITSTATUS(status) == 0 and msg.startswith("ok:"):
+        return msg[3:]
+    if msg:
+        raise CorruptDataError(msg if msg.startswith(str(path)) else f"{path}: {msg}")
+    raise CorruptDataError(f"{path}: the reader died ({_status_text(status)})")
+
+
+def _monotonic() -> float:
+    import time
+
+    return time.monotonic()
+
+
+def _status_text(status: int) -> str:
+    if os.WIFSIGNALED(status):
+        return f"signal {os.WTERMSIG(status)}"
+    return f"exit {os.WEXITSTATUS(status)}"
 
 
 def check_fresh(ds: xr.Dataset, key: str, *, model_version: str | None = None,

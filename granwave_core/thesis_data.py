@@ -9,7 +9,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-__all__ = ["THESIS_DIR", "thesis_path", "load_json", "load_csv"]
+__all__ = ["THESIS_DIR", "THESIS_REFERENCE", "thesis_path", "load_json", "load_csv"]
+
+#: The replicated thesis (as in CITATION.cff), for the ``references`` attribute of every dataset.
+THESIS_REFERENCE = ("R.K. Shrivastava, Towards Stochastic and Deterministic Modeling of "
+                    "Mechanical Waves in Disordered Media, PhD thesis, University of Twente "
+                    "(2018), doi:10.3990/1.9789036546171")
 
 #: ``<repository>/data/thesis`` (the package is used from its source tree).
 THESIS_DIR = Path(__file__).resolve().parent.parent / "data" / "thesis"

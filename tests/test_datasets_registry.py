@@ -122,9 +122,9 @@ def test_corrupt_file_is_moved_aside_and_recomputed(spec, tmp_path, caplog):
     path = data_path("toy_ensemble", "quick", tmp_path)
     raw = path.read_bytes()
     path.write_bytes(raw[: len(raw) // 2])  # truncated
-    assert status("toy_ensemble", "quick", root=tmp_path) == "corrupt"
+    assert status("toy_ensemble", "quick", root=tmp_path) == "damaged"
     again, action, _ = fetch("toy_ensemble", "quick", RUN, root=tmp_path)
-    assert action == "computed" and len(toy.BUILD_CALLS) == 2 and "corrupt" in caplog.text
+    assert action == "computed" and len(toy.BUILD_CALLS) == 2 and "damaged" in caplog.text
     aside = [f for f in os.listdir(path.parent) if f.startswith("toy_ensemble.nc.corrupt-")]
     assert len(aside) == 1 and (path.parent / aside[0]).read_bytes() == raw[: len(raw) // 2]
     assert again["fp_x"].equals(ds["fp_x"])
@@ -157,7 +157,6 @@ def test_workers_give_identical_files(spec, tmp_path):
     b = get("toy_ensemble", "quick", Run(workers=2, progress=False), root=tmp_path / "b")
     assert a.drop_attrs().identical(b.drop_attrs())
     assert a.attrs["key"] == b.attrs["key"]
-    assert a.attrs["granwave_sha256"] == b.attrs["granwave_sha256"]
 
 
 def test_environment_variables(spec, tmp_path, monkeypatch):

@@ -109,7 +109,6 @@ def _same_data(a: xr.Dataset, b: xr.Dataset) -> None:
     assert sorted(a.variables) == sorted(b.variables)
     for v in a.variables:
         assert a[v].dtype == b[v].dtype and a[v].values.tobytes() == b[v].values.tobytes(), v
-    assert a.attrs["granwave_sha256"] == b.attrs["granwave_sha256"]
     assert a.attrs["key"] == b.attrs["key"]
 
 
@@ -201,8 +200,8 @@ def test_flipped_chunk_byte_is_moved_aside_and_recomputed_by_get(tmp_path, no_ch
         path = data_path(NAME, "quick", tmp_path)
         toy.flip_in_chunk(path, "fp_ev")
         corrupted = path.read_bytes()
-        assert datasets.status(NAME, "quick", root=tmp_path) == "corrupt"
-        assert datasets.verify(NAME, "quick", root=tmp_path).message.startswith("corrupt")
+        assert datasets.status(NAME, "quick", root=tmp_path) == "damaged"
+        assert datasets.verify(NAME, "quick", root=tmp_path).message.startswith("damaged")
         again = datasets.get(NAME, "quick", QUIET, root=tmp_path)
     assert len(BUILDS) == 2  # recomputed, not read
     aside = sorted(path.parent.glob(f"{NAME}.nc.corrupt-*"))
@@ -275,7 +274,7 @@ def test_every_committed_file_belongs_to_a_spec(repo_data):
 def test_verify_lists_every_thesis_spec(repo_data, monkeypatch, capsys):
     seen = []
 
-    def fake_verify(name, profile="thesis", n_check=3, *, root=None):
+    def fake_verify(name, profile="thesis", n_check=3, *, root=None, params=None):
         seen.append(name)
         return VerifyResult(True, "stub", {}, name=name, profile=profile)
 

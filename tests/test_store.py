@@ -61,7 +61,7 @@ def test_roundtrip_values_attrs_and_filters(tmp_path):
     assert got.attrs["f"] == 1.5 and got.attrs["flag"] == 1 and got.attrs["none"] == "none"
     assert json.loads(got.attrs["nested"]) == {"a": "x", "b": [1, 2]}
     assert list(got.attrs["vec"]) == [1.0, 2.0]
-    assert len(got.attrs[CHECKSUM_ATTR]) == 64
+    assert got.attrs[CHECKSUM_ATTR].startswith("v2:") and len(got.attrs[CHECKSUM_ATTR]) == 67
     with h5py.File(p) as f:  # fletcher32 + gzip on every variable with a dimension
         for name in ("a", "b", "ok", "label", "realization", "x"):
             assert f[name].fletcher32, name

@@ -93,14 +93,16 @@ class DynMat:
 
 
 def mass_weighted(dm: DynMat) -> sp.csr_matrix:
-    """:math:`A = M^{-1/2} D M^{-1/2}`, symmetric CSR; ``eig(A) = eig(M^{-1} D)`` (thesis)."""
+    """:math:`A = M^{-1/2} D M^{-1/2}`, symmetric CSR; ``eig(A) = eig(M^{-1} D)``, the squared
+    eigenfrequencies of Eq 4.1."""
     from granwave_core.disks.spectral import mass_normalized
 
     return mass_normalized(dm.D, dm.mass)
 
 
 def contact_blocks(n_ij, r_ij, overlap, d_i, d_j, rho, *, prestress=True, rotations=True):
-    """Per-contact stiffness blocks, shape (M, 6, 6) (or (M, 4, 4) without rotations).
+    """Per-contact stiffness blocks of the dynamical matrix D (Eq 4.2), shape (M, 6, 6) (or
+    (M, 4, 4) without rotations).
 
     Local DOF order ``(x_i, y_i, theta_i, x_j, y_j, theta_j)``. Block
     :math:`K_c = k_n e e^T - (k_n\\xi/r)\\tau\\tau^T + k_t g g^T` with

@@ -63,7 +63,8 @@ _STATUS_CONVERGED, _STATUS_REBUILD, _STATUS_MAXITER = 0, 1, 2
 
 
 def bidisperse_diameters(n, ratio=1.4):
-    """Diameters of a 50:50 binary mixture with ``d_L/d_S = ratio`` and ``(d_L + d_S)/2 = 1``.
+    """Diameters of a 50:50 binary mixture with ``d_L/d_S = ratio`` and ``(d_L + d_S)/2 = 1``
+    (the disks of Sect. 4.2).
 
     Parameters
     ----------
@@ -86,7 +87,8 @@ def bidisperse_diameters(n, ratio=1.4):
 
 
 def box_length(diam, phi):
-    """Side ``L`` of the square box with area fraction ``phi = sum(pi d_i^2/4) / L^2``."""
+    """Side ``L`` of the square box with area fraction ``phi = sum(pi d_i^2/4) / L^2``
+    (Sect. 4.2; the thesis uses phi = 0.9, Fig 4.1)."""
     diam = V.positive_array("diam", diam)
     phi = V.finite_scalar("phi", phi, lo=0.0, hi=1.0, lo_open=True, hi_open=True)
     return float(math.sqrt(np.sum(np.pi * diam**2 / 4.0) / phi))
@@ -249,7 +251,8 @@ def _check_config(pos, diam, box):
 
 
 def overlap_forces(pos, diam, box):
-    """Forces (= accelerations, m = k_n = 1) of the harmonic overlap energy, shape (N, 2)."""
+    """Forces (= accelerations, m = k_n = 1) of the harmonic overlap energy E_n of Sect. 4.2,
+    shape (N, 2)."""
     pos, diam, box = _check_config(pos, diam, box)
     i, j = _pair_list(pos, diam, box, 0.0)
     acc = np.zeros_like(pos)
@@ -258,14 +261,16 @@ def overlap_forces(pos, diam, box):
 
 
 def overlap_energy(pos, diam, box):
-    """Total overlap energy :math:`E_n = \\sum_{i<j} k_n \\xi_{ij}^2/2` (k_n = 1)."""
+    """Total overlap energy :math:`E_n = \\sum_{i<j} k_n \\xi_{ij}^2/2` (k_n = 1) that the
+    packings of Sect. 4.2 minimize."""
     pos, diam, box = _check_config(pos, diam, box)
     i, j = _pair_list(pos, diam, box, 0.0)
     return float(_forces(pos, diam, box, i, j, np.zeros_like(pos)))
 
 
 def contacts(pos, diam, box):
-    """Overlapping pairs with the minimum-image convention.
+    """Overlapping pairs with the minimum-image convention: the contacts of Sect. 4.2 and of the
+    dynamical matrix (Eq 4.2).
 
     Parameters
     ----------
@@ -298,12 +303,15 @@ def contacts(pos, diam, box):
 
 
 def virial_pressure(r_ij, overlap, box):
-    """2D virial pressure :math:`P = (1/(2L^2)) \\sum_c f_c r_c`, ``f_c = k_n xi_c`` (k_n = 1)."""
+    """2D virial pressure :math:`P = (1/(2L^2)) \\sum_c f_c r_c`, ``f_c = k_n xi_c`` (k_n = 1), of
+    a packing of Sect. 4.2 (a property of the packings; the thesis quotes none)."""
     return float(np.sum(np.asarray(overlap) * np.asarray(r_ij)) / (2.0 * box * box))
 
 
 def find_rattlers(n, i, j, min_contacts=3):
-    """Rattlers: disks left with fewer than ``min_contacts`` contacts after iterative removal.
+    """Rattlers: disks left with fewer than ``min_contacts`` contacts after iterative removal
+    (left out of the dynamical matrix of Eq 4.2, whose zero modes they would add to the vDOS
+    of Fig 4.1).
 
     A frictionless disk in 2D needs at least d + 1 = 3 contacts to be mechanically stable
     (two or fewer forces of purely normal direction cannot balance unless collinear, and
@@ -386,7 +394,8 @@ class FireState:
 
 def fire_minimize(pos, diam, box, *, tol=1e-6, max_iter=200_000, skin=0.3, progress=False,
                   **fire):
-    """Minimize the harmonic overlap energy with FIRE (Bitzek et al., PRL 97, 170201, 2006).
+    """Minimize the harmonic overlap energy with FIRE (Bitzek et al., PRL 97, 170201, 2006), as
+    in Sect. 4.2 (stopping once the largest acceleration is below ``tol``).
 
     Parameters
     ----------

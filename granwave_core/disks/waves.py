@@ -85,10 +85,10 @@ DIRECTIONS = ("x", "y")
 class StandingWave(NamedTuple):
     """Table 4.1 initial velocities and the Fourier observation vectors (velocity space).
 
-    v0 : (3n,) initial velocities (x_1, y_1, theta_1, x_2, ...).
-    obs : (3n, 2) the real and imaginary parts of the projection of ``exp(-i k . r_i)``:
-        ``X = obs[:, 0] @ u_dot + 1j * obs[:, 1] @ u_dot``.
-    k : (2,) wave vector.
+    * ``v0`` (3n,): initial velocities (x_1, y_1, theta_1, x_2, ...).
+    * ``obs`` (3n, 2): the real and imaginary parts of the projection of ``exp(-i k . r_i)``:
+      ``X = obs[:, 0] @ u_dot + 1j * obs[:, 1] @ u_dot``.
+    * ``k`` (2,): wave vector.
     """
 
     v0: np.ndarray
@@ -152,7 +152,7 @@ def standing_wave(pos, diam, box, mode, direction, n_k, *, keep=None, amplitude=
     keep : array of int, optional
         Indices of the disks kept in the dynamical matrix (rattlers removed), in DOF order.
     amplitude : float
-        |A| or A_theta (1e-3 d0/t0 or 1/t0 in Table 4.1).
+        ``|A|`` or ``A_theta`` (1e-3 d0/t0 or 1/t0 in Table 4.1).
 
     Returns
     -------
@@ -197,7 +197,8 @@ def standing_wave(pos, diam, box, mode, direction, n_k, *, keep=None, amplitude=
 
 
 def mass_weight(v0, obs, mass):
-    """Velocity-space vectors -> ``w0 = M^1/2 v0`` and ``P = M^-1/2 obs`` (so X = P^T w)."""
+    """Velocity-space vectors -> ``w0 = M^1/2 v0`` and ``P = M^-1/2 obs`` (so X = P^T w): the
+    Table 4.1 initial condition and observables in the symmetric form of Eq 4.1."""
     mass = V.positive_array("mass", mass)
     v0 = V.finite_array("v0", v0)
     obs = V.finite_array("obs", obs)
@@ -236,7 +237,8 @@ def _check_vectors(A, w0, P):
 
 
 def moments_for_time(t_max, bounds):
-    """Number of Chebyshev moments for a converged ``cos(t sqrt(A))`` expansion up to t_max.
+    """Number of Chebyshev moments for a converged ``cos(t sqrt(A))`` expansion up to t_max
+    (the VAFs of Figs 4.2-4.5).
 
     The coefficients behave like ``2 (-1)^n J_2n(z)`` with ``z = t_max sqrt(hi - lo)``
     (``= t_max omega_max`` for lo = 0; module docstring), negligible (< 1e-12 relative) once
@@ -250,7 +252,9 @@ def moments_for_time(t_max, bounds):
 
 
 def chebyshev_moments(A, w0, P, n_moments, *, bounds):
-    """``mu[n, m, j] = P[:, m, j]^T T_n((A - b) / a) w0[:, m]`` for n < n_moments.
+    """``mu[n, m, j] = P[:, m, j]^T T_n((A - b) / a) w0[:, m]`` for n < n_moments: the Chebyshev
+    moments of the solution of Eq 4.1 (kernel polynomial method, Weisse et al., RMP 78, 275
+    (2006); module docstring).
 
     One blocked three-term recurrence over the m initial vectors (numba CSR kernel, fixed
     summation order, deterministic). Shapes as in :func:`vaf_chebyshev`.
@@ -358,7 +362,8 @@ def _response(A, w0, P, t, omega, bounds, n_moments):
 
 
 def response_from_moments(mu, bounds, *, t=None, omega=None):
-    """VAF parts and spectrum from the moments ``mu[n, m, j]`` of :func:`chebyshev_moments`.
+    """VAF parts and spectrum from the moments ``mu[n, m, j]`` of :func:`chebyshev_moments`
+    (the VAFs of Fig 4.2 and the power spectra of Figs 4.3 and 4.5).
 
     ``mu[0] = P^T w0`` is ``X(0)``, so ``den = sum mu[0]^2`` and the moments of the spectral
     measure of ``num(t)`` are ``nu_n = sum_mj mu[n, m, j] mu[0, m, j]``. Pass a column subset
@@ -439,7 +444,8 @@ def vaf_chebyshev(A, w0, P, t, *, bounds=None, n_moments=None, return_parts=Fals
 
 
 def spectrum_chebyshev(A, w0, P, omega, *, bounds=None, n_moments=1024, return_parts=False):
-    """Power spectrum ``S(omega)`` with ``C(t) = int_0^inf S(omega) cos(omega t) d omega``.
+    """Power spectrum ``S(omega)`` with ``C(t) = int_0^inf S(omega) cos(omega t) d omega`` (the
+    power spectra of Figs 4.3 and 4.5).
 
     Jackson-damped KPM estimate of the spectral measure of the bilinear forms of
     :func:`vaf_chebyshev` (same arguments), mapped from lambda to ``omega = sqrt(lambda)``;
@@ -473,7 +479,8 @@ def mode_response(A, mass, pos, diam, box, mode, n_k, *, t=None, omega=None, kee
 
 
 def vaf_verlet(A, w0, P, t, dt, *, return_parts=False):
-    """Same VAF as :func:`vaf_chebyshev` by velocity-Verlet integration of ``x'' = -A x``.
+    """Same VAF as :func:`vaf_chebyshev` by velocity-Verlet integration of ``x'' = -A x`` (Eq 4.1
+    in mass-weighted form), a direct check of the Chebyshev VAFs of Fig 4.2.
 
     ``x(0) = 0``, ``x'(0) = w0``; the velocities at the steps ``t / dt`` are projected on P.
     Global error O(dt^2) (phase error ``~ t omega^3 dt^2 / 24``). ``t`` must lie on the step grid.

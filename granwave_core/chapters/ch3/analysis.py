@@ -195,7 +195,7 @@ def centre_symmetry(centre, snap=750.0, measure=imbalance):
     """Per xi: (value, jackknife SE) of ``measure`` (``imbalance`` or ``asymmetry``; the latter
     is biased upwards by sampling noise because of the absolute value)."""
     s = int(np.argmin(np.abs(centre["snap"].values - snap)))
-    src = int(centre.attrs["source"])
+    src = int(centre.attrs["source_particle"])
     out = {}
     for x, xi in enumerate(centre["xi"].values):
         val = measure(centre["te_mean"].values[x, s], src)

@@ -29,6 +29,7 @@ import xarray as xr
 
 from granwave_core.chain import (
     N_BINS,
+    STIFFNESS_NAMES,
     bin_energy,
     bin_of_mode,
     eigenmodes,
@@ -45,7 +46,7 @@ from granwave_core.chain import (
     wavenumber_energy,
     wavenumber_grid,
 )
-from granwave_core.datasets import DatasetSpec, profiles
+from granwave_core.datasets import DatasetSpec, Param, profiles
 from granwave_core.ensemble import realization_rng
 from granwave_core.stats import jackknife_blocks
 
@@ -159,7 +160,8 @@ def impulse_reduce(p, res):
         coords=dict(xi=list(p["xi"]), snap=snap, snap_target=("snap", list(p["snap_times"])),
                     particle=np.arange(1, p["n"] + 1), time=t, time_r=t_r,
                     block=np.arange(counts.size), realization=np.arange(R)),
-        attrs={"realizations": int(R), "source": 1, "v0": p["v0"], "dt": float(t[1] - t[0]),
+        attrs={"realizations": int(R), "source_particle": 1, "v0": p["v0"],
+               "dt": float(t[1] - t[0]),
                "stiffness": p["stiffness"], "resid_window": list(RESID_WINDOW),
                "description": "First-particle impulse, N = 1024: energies, R(t), r^2(t)"},
     )
@@ -250,7 +252,7 @@ def centre_reduce(p, res):
         coords=dict(xi=list(p["xi"]), snap=t[nearest(t, p["snap_times"])],
                     particle=np.arange(1, p["n"] + 1), block=np.arange(c.size),
                     realization=np.arange(p["realizations"])),
-        attrs={"realizations": int(p["realizations"]), "source": (p["n"] + 1) // 2,
+        attrs={"realizations": int(p["realizations"]), "source_particle": (p["n"] + 1) // 2,
                "dt": float(t[1] - t[0]), "description": "Centre impulse, N = 2049 (Fig 3.8)"},
     )
 
@@ -444,6 +446,335 @@ def master_reduce(p, res):
 
 
 # --------------------------------------------------------------------------------------------
+# metadata (CF attributes of every stored variable) and the parameters a user may set
+#
+# Units (Sect. 3.2, Eqs 3.3-3.4): mass m0 = the chain's own mean mass (b = m / m0), length d0 =
+# the characteristic static overlap Delta_o (u = u~ / Delta_o), time t0 = t_c of Eq 3.3;
+# energies in m0 d0^2/t0^2, relative to the pre-compressed state (Sect. 3.3). Particle numbers,
+# R(t), r^2(t) and wavenumbers (radians per particle) are counted along the chain: "1".
+
+_ENERGY = "m0 d0^2/t0^2"
+
+
+def _replicates(name, meta):
+    """Metadata of the delete-one-block jackknife replicates of the variable ``name``."""
+    return {**meta, "long_name": f"delete-one-block jackknife replicates of {name} (the "
+                                 f"ensemble mean without block b): {meta['long_name']}"}
+
+
+_XI = dict(long_name="disorder parameter: standard deviation of the normal mass distribution "
+                     "(truncated to b > 0, each chain scaled by its own mean)",
+           units="1", symbol="\\xi", reference="Sect. 3.2.4")
+_PARTICLE = dict(long_name="particle number p (1 = next to the left wall)", units="1",
+                 symbol="p", reference="Sect. 3.2")
+_REALIZATION = dict(long_name="realization number r (masses from the stream "
+                              "SeedSequence(seed, spawn_key=(r, 0)), the same for every xi)",
+                    units="1", symbol="", reference="Sect. 3.2.4")
+_BLOCK = dict(long_name="block number b (realizations b*block_size .. (b+1)*block_size - 1), "
+                        "the unit of the delete-one-block jackknife",
+              units="1", symbol="", reference="Sect. 3.2.4")
+_BLOCK_COUNT = dict(long_name="number of realizations in each block", units="1", symbol="",
+                    reference="Sect. 3.2.4")
+_SNAP = dict(long_name="time of each snapshot: the grid sample nearest to the requested time",
+             units="t0", symbol="t", reference="Sect. 3.4.1")
+_TE_P = dict(long_name="ensemble-mean total energy (kinetic + potential, matrix split) of "
+                       "particle p at the snapshot times",
+             units=_ENERGY, symbol="\\langle TE^{(p)}(t) \\rangle", reference="Eq 3.33")
+_R = dict(long_name="ensemble mean of the centre of total energy R(t) = sum_p p TE_p / "
+                    "sum_p TE_p, in particle numbers",
+          units="1", symbol="\\langle R(t) \\rangle", reference="Eq 3.34; Fig 3.6")
+_R2 = dict(long_name="ensemble mean of the mean squared width of the total energy about R(t), "
+                     "in particle numbers squared",
+           units="1", symbol="\\langle r^2(t) \\rangle", reference="Eq 3.35; Fig 3.7")
+_TE1 = dict(long_name="ensemble-mean total energy of the source particle p = 1 (float32)",
+            units=_ENERGY, symbol="\\langle TE^{(1)}(t) \\rangle", reference="Eq 3.33; Fig 3.5a")
+_FP_TE = dict(long_name="verification fingerprint: total energy sum_p TE_p of each realization "
+                        "at the first snapshot",
+              units=_ENERGY, symbol="", reference="Eq 3.33")
+
+_IMPULSE_VARIABLES = {
+    "te_mean": {**_TE_P, "reference": "Eq 3.33; Figs 3.2-3.4"},
+    "te_jk": _replicates("te_mean", {**_TE_P, "reference": "Eq 3.33; Figs 3.2-3.4"}),
+    "R_mean": _R, "R_jk": _replicates("R_mean", _R),
+    "r2_mean": _R2, "r2_jk": _replicates("r2_mean", _R2),
+    "te1_mean": _TE1, "te1_jk": _replicates("te1_mean", _TE1),
+    "te1_resid": dict(long_name="total energy of the source particle p = 1 of each realization "
+                                "averaged over 475 <= t <= 525 (its residual energy)",
+                      units=_ENERGY, symbol="TE^{(1)}", reference="Eq 3.33; Fig 3.5b"),
+    "fp_e": _FP_TE,
+    "block_count": _BLOCK_COUNT,
+    "xi": _XI,
+    "snap": {**_SNAP, "reference": "Figs 3.2-3.4"},
+    "snap_target": dict(long_name="requested snapshot time", units="t0", symbol="t",
+                        reference="Figs 3.2-3.4"),
+    "particle": _PARTICLE,
+    "time": dict(long_name="time on the full grid linspace(0, t_max, n_t)", units="t0",
+                 symbol="t", reference="Sect. 3.4.1; Fig 3.5a"),
+    "time_r": dict(long_name="times of R(t) and r^2(t): the first n_early samples of the full "
+                             "grid and every stride-th one",
+                   units="t0", symbol="t", reference="Figs 3.6-3.7"),
+    "block": _BLOCK,
+    "realization": _REALIZATION,
+}
+
+_RESID = dict(units=_ENERGY, reference="Eq 3.33; Fig 3.5b")
+_RESIDUAL_VARIABLES = {
+    "te1_win": dict(long_name="total energy of the source particle p = 1 of each realization "
+                              "averaged over 475 <= t <= 525", symbol="TE^{(1)}(t \\approx 500)",
+                    **_RESID),
+    "te1_500": dict(long_name="total energy of the source particle p = 1 of each realization at "
+                              "the grid sample nearest t = 500", symbol="TE^{(1)}(500)", **_RESID),
+    "e0": dict(long_name="initial energy b_1 v0^2 / 2 of the source particle of each "
+                         "realization", units=_ENERGY, symbol="b^{(1)} v_o^2 / 2",
+               reference="Eq 3.19"),
+    "fp_te1": dict(long_name="verification fingerprint: te1_win of each realization",
+                   symbol="", **_RESID),
+    "xi": _XI,
+    "realization": _REALIZATION,
+}
+
+_TE_CENTRE = {**_TE_P, "long_name": _TE_P["long_name"] + ", impulse on the centre particle "
+                                                         "(N + 1)/2",
+              "reference": "Eq 3.33; Fig 3.8"}
+_CENTRE_VARIABLES = {
+    "te_mean": _TE_CENTRE, "te_jk": _replicates("te_mean", _TE_CENTRE),
+    "block_count": _BLOCK_COUNT, "fp_e": _FP_TE, "xi": _XI,
+    "snap": {**_SNAP, "reference": "Fig 3.8"}, "particle": _PARTICLE, "block": _BLOCK,
+    "realization": _REALIZATION,
+}
+
+_E_HAT = dict(long_name="ensemble-mean normalised binned spectral energy of bin r (e^(r) / "
+                        "sum_r e^(r)) after a standing wave of the mode",
+              units="1", symbol="\\langle \\hat{e}^{(r)}(t) \\rangle", reference="Eq 3.41")
+_E_FINE = {**_E_HAT, "long_name": _E_HAT["long_name"] + ", on the fine grid (float32)",
+           "reference": "Eq 3.41; Figs 3.12b-3.14, 3.16b"}
+_E_LONG = {**_E_HAT, "long_name": _E_HAT["long_name"] + ", on the long grid",
+           "reference": "Eq 3.41; Figs 3.16b, 3.18"}
+#: the four fit parameters have different units, which one CF units string cannot express:
+#: units "1" (numbers in the component's unit) and the components' units in their own attribute
+_PAR2_UNITS = "1"
+_PAR2_COMPONENT_UNITS = "x1: 1/t0, y1: 1, x2: 1, y2: t0"
+_PAR2 = dict(long_name="Procedure-2 fit parameters of each (receiving bin, agitated bin): (x1, "
+                       "y1) of exp(-x1 t) + y1 on the diagonal, (x2, y2) of x2 (1 - exp(-t/y2)) "
+                       "off it (fits on t <= 40)",
+             units=_PAR2_UNITS, component_units=_PAR2_COMPONENT_UNITS,
+             symbol="x_1, y_1, x_2, y_2", reference="Sect. 3.3.2; Fig 3.17")
+_PAR2_FEAT = dict(long_name="Procedure-2 fit parameters of the featured modes per bin: (x1, y1) "
+                            "in the agitated bin, (x2, y2) in the others (fits on t <= 40)",
+                  units=_PAR2_UNITS, component_units=_PAR2_COMPONENT_UNITS,
+                  symbol="x_1, y_1, x_2, y_2", reference="Sect. 3.3.2; Figs 3.13-3.14")
+_Q1 = dict(long_name="transfer matrix of the Master equation by Procedure 1 (1 - Q_RR t and "
+                     "Q_rs t fitted to the first 80 samples at step dt_q): Q[s, r] is the rate "
+                     "at which bin s gains energy from the agitated bin r",
+           units="1/t0", symbol="Q", reference="Eqs 3.38, 3.42; Figs 3.15, 3.16a")
+_STANDING_COORDS = {
+    "mode": dict(long_name="standing-wave mode number: initial displacement u0 sin(mode 2 pi i "
+                           "/ (N + 1))", units="1", symbol="\\mathcal{N}", reference="Eq 3.23"),
+    "mode_bin": dict(long_name="wavenumber bin (1-based) of the mode's wavenumber 2 pi mode / "
+                               "(N + 1)", units="1", symbol="r", reference="Eq 3.39"),
+    "bin": dict(long_name="wavenumber bin r = 1..32 of width pi/32 = 0.0982 (bin r holds (r - "
+                          "1) pi/32 <= k < r pi/32)", units="1", symbol="r",
+                reference="Eq 3.39; Sect. 3.4.2"),
+    "time_long": dict(long_name="time on the long grid t <= t_long, step dt_long", units="t0",
+                      symbol="t", reference="Figs 3.16b, 3.18"),
+    "block": _BLOCK,
+    "realization": _REALIZATION,
+}
+_FP_STANDING = dict(long_name="verification fingerprint: binned spectral energy summed over the "
+                              "bins at t = 0, per realization and mode",
+                    units=_ENERGY, symbol="", reference="Eq 3.40")
+
+_STANDING_VARIABLES = {
+    "e_fine": _E_FINE,
+    "e_long": {**_E_LONG, "long_name": _E_LONG["long_name"] + " (float32)"},
+    "e_fine_jk_featured": _replicates("e_fine for the featured modes", _E_FINE),
+    "q1": _Q1,
+    "q1_se": dict(long_name="least-squares standard error of each entry of q1", units="1/t0",
+                  symbol="", reference="Sect. 3.3.2; Fig 3.15"),
+    "q1_jk": {**_replicates("q1", _Q1), "long_name": "delete-one-block jackknife replicates of "
+                                                      "q1 (Procedure 1 on the ensemble mean "
+                                                      "without block b)"},
+    "q2": dict(long_name="transfer matrix of the Master equation by Procedure 2: Q[r, r] = -x1, "
+                         "Q[s, r] = x2 / y2", units="1/t0", symbol="Q",
+               reference="Sect. 3.3.2; Fig 3.17"),
+    "par2": _PAR2,
+    "par2_featured": _PAR2_FEAT,
+    "par2_featured_jk": {**_PAR2_FEAT, "long_name": "delete-one-block jackknife replicates of "
+                                                    "par2_featured"},
+    "block_count": _BLOCK_COUNT,
+    "fp_e": _FP_STANDING,
+    **_STANDING_COORDS,
+    "bin_to": dict(long_name="receiving bin s (row of Q)", units="1", symbol="s",
+                   reference="Eq 3.42; Sect. 3.3.2"),
+    "bin_from": dict(long_name="agitated (source) bin r (column of Q)", units="1", symbol="r",
+                     reference="Eq 3.42; Sect. 3.3.2"),
+    "time_fine": dict(long_name="time on the fine grid t <= t_fine, step dt_fine", units="t0",
+                      symbol="t", reference="Figs 3.12b-3.14"),
+    "featured": dict(long_name="modes whose fits Figs 3.13-3.14 show (jackknife replicates "
+                               "stored)", units="1", symbol="\\mathcal{N}",
+                     reference="Figs 3.13-3.14"),
+    "param": dict(long_name="Procedure-2 parameter: a = x1 or x2, b = y1 or y2", units="1",
+                  symbol="", reference="Sect. 3.3.2"),
+}
+
+_MASTER_VARIABLES = {
+    "e_long": {**_E_LONG, "long_name": _E_LONG["long_name"] + " (float64), the modes of Fig "
+                                                              "3.18"},
+    "e_long_jk": _replicates("e_long", _E_LONG),
+    "block_count": _BLOCK_COUNT,
+    "fp_e": _FP_STANDING,
+    **_STANDING_COORDS,
+}
+
+_STANDING_SINGLE_VARIABLES = {
+    "u": dict(long_name="displacement of each particle of realization 0 after the standing-wave "
+                        "initial condition (float32)", units="d0", symbol="u^{(p)}(t)",
+              reference="Eq 3.25; Fig 3.9"),
+    "te": dict(long_name="total energy of each particle of realization 0 (float32)",
+               units=_ENERGY, symbol="TE^{(p)}(t)", reference="Eq 3.33; Fig 3.10"),
+    "masses": dict(long_name="scaled masses of realization 0 at the last xi (its lightest "
+                             "particles are marked in Fig 3.10b)", units="m0", symbol="b^{(p)}",
+                   reference="Sect. 3.2.4; Fig 3.10"),
+    "tek": dict(long_name="total energy per wavenumber (diagonal of F TE F^-1, k and -k folded) "
+                          "of realization 0 at spec_xi (float32)", units=_ENERGY,
+                symbol="TE^{(k)}(t)", reference="Eqs 3.36-3.37; Fig 3.11"),
+    "e_hat": dict(long_name="normalised binned spectral energy of realization 0 at spec_xi "
+                            "(float32)", units="1", symbol="\\hat{e}^{(r)}(t)",
+                  reference="Eq 3.41; Fig 3.12a"),
+    "fp_u": dict(long_name="verification fingerprint: max_p u_p at the last time sample, per xi",
+                 units="d0", symbol="", reference="Eq 3.25"),
+    "xi": _XI,
+    "particle": _PARTICLE,
+    "time": dict(long_name="time of u and te", units="t0", symbol="t",
+                 reference="Figs 3.9-3.10"),
+    "spec_mode": dict(long_name="standing-wave modes of tek and e_hat", units="1",
+                      symbol="\\mathcal{N}", reference="Figs 3.11-3.12"),
+    "k": dict(long_name="wavenumber k_m = 2 pi m / N, m = 0..N/2 (radians per particle)",
+              units="1", symbol="k", reference="Eq 3.37; Fig 3.11"),
+    "time_spec": dict(long_name="time of tek and e_hat", units="t0", symbol="t",
+                      reference="Figs 3.11-3.12"),
+    "bin": _STANDING_COORDS["bin"],
+    "realization": {**_REALIZATION, "long_name": "realization number (only realization 0)"},
+}
+
+#: Largest number of blocks of an ensemble (the block sums are kept in memory).
+_MAX_BLOCKS = 200
+
+_SEED = Param("seed of the random masses: realization r draws from SeedSequence(seed, "
+             "spawn_key=(r, 0)), the same variates for every xi (Sect. 3.2.4)", "int", lo=0)
+_XI_LIST = Param("disorder parameters xi, increasing: standard deviations of the normal mass "
+            "distribution (Sect. 3.2.4); masses are truncated to b > 0 (chain.masses), so above "
+            "xi ~ 0.3 the spread of b falls below xi", "floats", lo=0.0, hi=1.0, min_len=1,
+            max_len=8)
+_XI_ONE = Param("disorder parameter xi of the normal masses (Sect. 3.2.4; thesis 0.35)", "float",
+           lo=0.0, hi=1.0)
+_STIFFNESS_PARAM = Param("contact stiffness of the linearized chain (Eq 3.10): 'hertz' = Eq B.7 "
+                        "(radius ~ b^(1/3)), 'hertz-3.6' = Eq 3.6 as printed (errata), 'unit' = "
+                        "all springs 1 (Chapter 2)", "str", choices=STIFFNESS_NAMES)
+_V0_PARAM = Param("impulse velocity v_o of the source particle (Eq 3.19; v_o << Delta_o = 1 keeps "
+                 "the linearization valid); the model is linear, energies scale as v_o^2",
+                 "float", lo=1e-6, hi=0.1, units="d0/t0")
+_U0_PARAM = Param("amplitude u_o of the standing wave (Eq 3.23; u_o << Delta_o = 1); the model is "
+                 "linear, the normalised energies do not depend on it", "float", lo=1e-6,
+                 hi=0.1, units="d0")
+_REALIZATIONS = Param("number of realizations of the ensemble average < > (Sect. 3.2.4)", "int",
+                     lo=2, hi=2000)
+_BLOCK_SIZE = Param("realizations per block of the delete-one-block jackknife (realizations "
+                   "must be a multiple of it, 2 to 200 blocks)", "int", lo=1, hi=1000)
+_ENSEMBLE = dict(seed=_SEED, stiffness=_STIFFNESS_PARAM, realizations=_REALIZATIONS,
+                 block_size=_BLOCK_SIZE)
+
+
+def _check_blocks(p):
+    """Equal blocks for the jackknife (``stats.jackknife_se`` weighs the blocks equally):
+    realizations a multiple of block_size, 2 to _MAX_BLOCKS blocks."""
+    r, b = p["realizations"], p["block_size"]
+    if r % b or not 2 <= r // b <= _MAX_BLOCKS:
+        raise ValueError(f"realizations must be a multiple of block_size = {b} giving 2 to "
+                         f"{_MAX_BLOCKS} blocks, got realizations = {r} ({r / b:g} blocks)")
+
+
+def _check_increasing(name, values):
+    """A coordinate list must hold distinct values in increasing order."""
+    if any(b <= a for a, b in zip(values, values[1:])):
+        raise ValueError(f"{name} must be strictly increasing (one coordinate value each), "
+                         f"got {list(values)}")
+
+
+def _check_impulse(p):
+    """ch3_impulse: equal blocks, distinct xi, snapshots and the residual window inside t_max."""
+    _check_blocks(p)
+    _check_increasing("xi", p["xi"])
+    last = max(max(p["snap_times"]), RESID_WINDOW[1])
+    if p["t_max"] < last:
+        raise ValueError(f"t_max must be >= {last:g} (the last snapshot and the residual window "
+                         f"{RESID_WINDOW}), got {p['t_max']}")
+
+
+def _check_residual(p):
+    """ch3_residual: equal blocks, distinct xi, two xi > 0 for the power law of Fig 3.5b."""
+    _check_blocks(p)
+    _check_increasing("xi", p["xi"])
+    if sum(x > 0 for x in p["xi"]) < 2:
+        raise ValueError(f"xi must hold at least 2 values > 0 (the power law of Fig 3.5b), "
+                         f"got {p['xi']}")
+
+
+def _check_centre(p):
+    """ch3_centre: equal blocks, distinct xi, an odd N so that (N + 1)/2 is the centre."""
+    _check_blocks(p)
+    _check_increasing("xi", p["xi"])
+    if p["n"] % 2 == 0:
+        raise ValueError(f"n must be odd (the source (N + 1)/2 is the centre particle), got "
+                         f"{p['n']}")
+
+
+def _check_single(p):
+    """ch3_standing_single: distinct xi."""
+    _check_increasing("xi", p["xi"])
+
+
+_IMPULSE_PARAMETERS = {
+    **_ENSEMBLE, "xi": _XI_LIST, "v0": _V0_PARAM,
+    "n": Param("chain length N (Sect. 3.4.1; thesis 1024); at least 801 since Fig 3.4's power "
+               "law is fitted on p = 2..800; the cost grows as N^2 per realization", "int",
+               lo=801, hi=2048),
+    "t_max": Param("time span t_max (Sect. 3.4.1; thesis 1024) on n_t = 8192 samples, so dt = "
+                   "t_max / 8191; at least the last snapshot t = 1000", "float", lo=1000.0,
+                   hi=4096.0, units="t0"),
+}
+_RESIDUAL_PARAMETERS = {
+    **_ENSEMBLE, "xi": Param(_XI_LIST.meaning + "; the power law of Fig 3.5b needs two xi > 0",
+                             "floats", lo=0.0, hi=1.0, min_len=2, max_len=16),
+    "v0": _V0_PARAM,
+    "n": Param("chain length N (Sect. 3.4.1; thesis 1024)", "int", lo=2, hi=4096),
+}
+_CENTRE_PARAMETERS = {
+    **_ENSEMBLE, "xi": Param(_XI_LIST.meaning + "; Fig 3.8 has a panel for each of at most two",
+                             "floats", lo=0.0, hi=1.0, min_len=1, max_len=2),
+    "v0": _V0_PARAM,
+    "n": Param("chain length N, odd, impulse on the centre particle (N + 1)/2 (Sect. 3.4.1; "
+               "thesis 2049)", "int", lo=3, hi=4097),
+}
+_STANDING_PARAMETERS = {**_ENSEMBLE, "xi": _XI_ONE, "u0": _U0_PARAM}
+_MASTER_PARAMETERS = {
+    **_ENSEMBLE,
+    "xi": Param(_XI_ONE.meaning + "; the Master-equation test pairs it with ch3_standing: set both "
+                "alike", "float", lo=0.0, hi=1.0),
+    "u0": _U0_PARAM,
+}
+_STANDING_SINGLE_PARAMETERS = {
+    "seed": _SEED, "stiffness": _STIFFNESS_PARAM, "u0": _U0_PARAM,
+    "xi": Param(_XI_LIST.meaning + "; Figs 3.9-3.10 have a panel for each of at most two", "floats",
+                lo=0.0, hi=1.0, min_len=1, max_len=2),
+    "spec_xi": Param("disorder parameter xi of the chain of tek and e_hat (Figs 3.11-3.12a; "
+                     "thesis 0.35)", "float", lo=0.0, hi=1.0),
+    "mode": Param("mode number of the standing wave of u and te (Eq 3.23, Figs 3.9-3.10; thesis "
+                  "1); up to N/2 = 128, higher modes alias", "int", lo=1, hi=128),
+}
+
+
+# --------------------------------------------------------------------------------------------
 # declarations
 
 
@@ -459,6 +790,7 @@ SPECS = [
         block=impulse_block, arguments=impulse_arguments, reduce=impulse_reduce,
         fingerprint=("fp_e",),
         figures=("Fig 3.2", "Fig 3.3", "Fig 3.4", "Fig 3.5", "Fig 3.6", "Fig 3.7"),
+        variables=_IMPULSE_VARIABLES, parameters=_IMPULSE_PARAMETERS, check=_check_impulse,
     ),
     DatasetSpec(
         name="ch3_residual", chapter=3, model_version=MODEL_VERSION,
@@ -470,6 +802,7 @@ SPECS = [
                           t_max=1024.0, n_t=8192, stiffness=STIFFNESS),
         block=residual_block, arguments=residual_arguments, reduce=residual_reduce,
         fingerprint=("fp_te1",), figures=("Fig 3.5",),
+        variables=_RESIDUAL_VARIABLES, parameters=_RESIDUAL_PARAMETERS, check=_check_residual,
     ),
     DatasetSpec(
         name="ch3_centre", chapter=3, model_version=MODEL_VERSION,
@@ -480,6 +813,7 @@ SPECS = [
                           snap_times=[500.0, 750.0], stiffness=STIFFNESS),
         block=centre_block, arguments=centre_arguments, reduce=centre_reduce,
         fingerprint=("fp_e",), figures=("Fig 3.8",),
+        variables=_CENTRE_VARIABLES, parameters=_CENTRE_PARAMETERS, check=_check_centre,
     ),
     DatasetSpec(
         name="ch3_standing", chapter=3, model_version=MODEL_VERSION,
@@ -494,6 +828,7 @@ SPECS = [
         fingerprint=("fp_e",),
         figures=("Fig 3.12", "Fig 3.13", "Fig 3.14", "Fig 3.15", "Fig 3.16", "Fig 3.17",
                  "Fig 3.18"),
+        variables=_STANDING_VARIABLES, parameters=_STANDING_PARAMETERS, check=_check_blocks,
     ),
     DatasetSpec(
         name="ch3_standing_single", chapter=3, model_version=MODEL_VERSION,
@@ -504,6 +839,8 @@ SPECS = [
         block=standing_single_block, arguments=standing_single_arguments,
         reduce=standing_single_reduce, count=1, block_size=1, fingerprint=("fp_u",),
         figures=("Fig 3.9", "Fig 3.10", "Fig 3.11", "Fig 3.12"),
+        variables=_STANDING_SINGLE_VARIABLES, parameters=_STANDING_SINGLE_PARAMETERS,
+        check=_check_single,
     ),
     DatasetSpec(
         name="ch3_master", chapter=3, model_version=MODEL_VERSION,
@@ -516,5 +853,6 @@ SPECS = [
                           stiffness=STIFFNESS),
         block=standing_block, arguments=standing_arguments, reduce=master_reduce,
         fingerprint=("fp_e",), figures=(),
+        variables=_MASTER_VARIABLES, parameters=_MASTER_PARAMETERS, check=_check_blocks,
     ),
 ]

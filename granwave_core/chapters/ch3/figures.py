@@ -212,7 +212,7 @@ def fig3_8(centre, w=8):
     fig, axes = plt.subplots(1, 2, figsize=(W, 2.9), layout="constrained", sharey=True)
     s = int(np.argmin(np.abs(centre["snap"].values - 750.0)))
     p = centre["particle"].values
-    src = int(np.argmin(np.abs(p - centre.attrs["source"])))
+    src = int(np.argmin(np.abs(p - centre.attrs["source_particle"])))
     groups = _centre_groups(src, len(p), w)
     pc = np.array([p[g].mean() for g in groups])
     for x, (ax, xi) in enumerate(zip(axes, centre["xi"].values)):
@@ -223,7 +223,7 @@ def fig3_8(centre, w=8):
         ax.set_yscale("log")
         _band(ax, pc, y, se, xi_color(xi))
         ax.plot(pc, _positive(y), lw=0.9, color=xi_color(xi))
-        ax.axvline(centre.attrs["source"], color="0.5", ls=":", lw=0.8)
+        ax.axvline(centre.attrs["source_particle"], color="0.5", ls=":", lw=0.8)
         ax.set_title(f"{_xi_label(xi)}, t = {centre['snap'].values[s]:.1f}")
         ax.set_xlabel("particle p")
         ax.set_ylim(1e-13, None)
@@ -238,12 +238,6 @@ def _image(ax, z, extent, label, cmap="viridis", vmin=None, vmax=None):
     plt.colorbar(im, ax=ax, label=label)
 
 
-def _boxed_labels(axes):
-    label_panels(axes)
-    for ax in axes:
-        ax.texts[-1].set_bbox(dict(facecolor="white", edgecolor="none", alpha=0.8, pad=1.5))
-
-
 @styled
 def fig3_9(single):
     """Standing wave mode 1: u_p(t), xi = 0 (a) and 0.35 (b)."""
@@ -256,7 +250,7 @@ def fig3_9(single):
         ax.set_xlabel("particle p")
         ax.set_ylabel("t")
         ax.set_title(_xi_label(xi))
-    _boxed_labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -276,7 +270,7 @@ def fig3_10(single):
     light = np.argsort(single["masses"].values)[:3] + 1
     for q in light:
         axes[1].axvline(q, color="w", ls=":", lw=0.8)
-    _boxed_labels(axes)
+    label_panels(axes)
     return fig
 
 

@@ -27,7 +27,7 @@ import functools
 import numpy as np
 import xarray as xr
 
-from granwave_core.datasets import DatasetSpec, profiles
+from granwave_core.datasets import DatasetSpec, Param, profiles
 from granwave_core.disks import (
     bidisperse_diameters,
     binned_vdos,
@@ -124,19 +124,17 @@ def _vdos_arguments(p):
                 n_moments=p["n_moments"], n_vectors=p["n_vectors"])
 
 
+_DIAG_NAMES = ("pressure", "z_mean", "n_rattlers", "residual", "fire_steps")
+
+
 def _diag_vars(diag):
-    names = ("pressure", "z_mean", "n_rattlers", "residual", "fire_steps")
-    long = ("virial pressure (k_n)", "mean contact number of non-rattlers",
-            "rattlers (fewer than 3 contacts, recursive)", "final max |a| (k_n d0/m)",
-            "FIRE steps")
-    return {nm: xr.Variable(("realization",), diag[:, k], attrs={"long_name": ln})
-            for k, (nm, ln) in enumerate(zip(names, long))}
+    return {nm: (("realization",), diag[:, k]) for k, nm in enumerate(_DIAG_NAMES)}
 
 
 def _vdos_reduce(p, res):
     """KPM vDOS and largest eigenfrequency per configuration and rho (Fig 4.1)."""
     edges = omega_edges(p)
-    ds = xr.Dataset(
+    return xr.Dataset(
         {"g": (("realization", "case", "omega"), res["g"]),
          "omega_max": (("realization", "case"), res["omega_max"]),
          "fp_omega_max": (("realization", "case"), res["omega_max"]),
@@ -148,10 +146,6 @@ def _vdos_reduce(p, res):
                "n_moments": int(p["n_moments"]), "n_vectors": int(p["n_vectors"]),
                "description": "vDOS of disordered frictional disks (Chapter 4, Fig 4.1)"},
     )
-    ds["g"].attrs["long_name"] = "vDOS g(omega) per bin (KPM, Jackson kernel), normalised over " \
-        "the non-zero modes"
-    ds["omega_max"].attrs["long_name"] = "largest eigenfrequency (Lanczos), 1/t0"
-    return ds
 
 
 # ------------------------------------------------------------------------------------------
@@ -203,7 +197,7 @@ def _modes_reduce(p, res):
     dense vDOS of the same configurations as ``ch4_vdos`` (Fig 4.6, KPM check)."""
     edges = omega_edges(p)
     dims = ("realization", "case", "omega")
-    ds = xr.Dataset(
+    return xr.Dataset(
         {"count": (dims, res["count"]), "K_sum": (dims, res["K_sum"]),
          "Q_sum": (dims, res["Q_sum"]), "g_dense": (dims, res["g_dense"]),
          "fp_pressure": (("realization",), res["pressure"])},
@@ -213,10 +207,6 @@ def _modes_reduce(p, res):
                "description": "Dense eigenvectors: translational K and rotational Q energy "
                               "per frequency bin (Chapter 4, Fig 4.6)"},
     )
-    ds["K_sum"].attrs["long_name"] = "sum over the modes in the bin of K = (K_x + K_y)/2"
-    ds["Q_sum"].attrs["long_name"] = "sum over the modes in the bin of Q"
-    ds["g_dense"].attrs["long_name"] = "vDOS from dense eigenvalues (numpy.linalg.eigh)"
-    return ds
 
 
 # ------------------------------------------------------------------------------------------
@@ -321,7 +311,7 @@ def _waves_reduce(p, res):
     f, fd = res["fit"], res["fit_dir"]
     spread = 0.5 * np.abs(fd[..., 0, :] - fd[..., 1, :])  # half the x-y difference
     dims = ("realization", "mode", "k")
-    ds = xr.Dataset(
+    return xr.Dataset(
         {"C": (dims + ("time",), res["C"].astype(np.float32)),
          "S": (dims + ("omega",), res["S"].astype(np.float32)),
          "omega_fit": (dims, f[..., 0]), "gamma_fit": (dims, f[..., 1]),
@@ -342,11 +332,6 @@ def _waves_reduce(p, res):
                "description": "VAFs, spectra and damped-cosine fits of standing waves "
                               "(Chapter 4, Figs 4.2-4.5, 4.7)"},
     )
-    ds["C"].attrs["long_name"] = "normalised VAF, both k directions averaged (Sect. 4.3)"
-    ds["S"].attrs["long_name"] = "power spectrum: int S cos(omega t) d omega = C(t)"
-    ds["omega_unc"].attrs["long_name"] = ("fit SE (+) half the difference of the x and y "
-                                          "direction fits")
-    return ds
 
 
 # ------------------------------------------------------------------------------------------
@@ -387,6 +372,268 @@ def _vaf_check_reduce(p, res):
 
 
 # ------------------------------------------------------------------------------------------
+# metadata (CF attributes of every stored variable) and the parameters a user may set
+#
+# Units (Sect. 4.2-4.3): k_n = m = d0 = t0 = 1 with m0 = m the mass of every disk, d0 = (d_L +
+# d_S)/2 the mean diameter and t0 = sqrt(m/k_n); frequencies in 1/t0, wavenumbers in 1/d0, a
+# 2D pressure (force per length) in k_n = m0/t0^2.
+
+_CONFIG = dict(long_name="configuration (packing) number r, placed at random with a seed drawn "
+                         "from SeedSequence(seed, spawn_key=(r, 0)) and relaxed by FIRE",
+               units="1", symbol="", reference="Sect. 4.2")
+_CASE = dict(long_name="label of the stiffness-ratio case, 'rho=<value>' (rho=0: frictionless "
+                       "packing without rotations)", units="1", symbol="",
+             reference="Sect. 4.3; Fig 4.1")
+_RHO = dict(long_name="stiffness ratio k_t/k_n of the tangential springs", units="1",
+            symbol="\\rho", reference="Sect. 4.3")
+_OMEGA_BIN = dict(long_name="centre of the frequency bin", units="1/t0", symbol="\\omega",
+                  reference="Figs 4.1, 4.6")
+_G = dict(long_name="vDOS g(omega) per bin: probability density per unit omega, normalised over "
+                    "the non-zero modes", units="t0", symbol="g(\\omega)",
+          reference="Sect. 4.3; Fig 4.1")
+_PRESSURE = dict(long_name="virial pressure of the packing (k_n)", units="m0/t0^2", symbol="P",
+                 reference="Sect. 4.2")
+_DIAG_META = {
+    "pressure": _PRESSURE,
+    "z_mean": dict(long_name="mean contact number of non-rattlers", units="1", symbol="z",
+                   reference="Sect. 4.2"),
+    "n_rattlers": dict(long_name="rattlers (fewer than 3 contacts, recursive), left out of the "
+                                 "dynamical matrix", units="1", symbol="",
+                       reference="Sect. 4.2"),
+    "residual": dict(long_name="final max |a| of the FIRE minimization (k_n d0/m)",
+                     units="d0/t0^2", symbol="", reference="Sect. 4.2"),
+    "fire_steps": dict(long_name="FIRE steps of the minimization", units="1", symbol="",
+                       reference="Sect. 4.2"),
+}
+_OMEGA_MAX = dict(long_name="largest eigenfrequency (Lanczos), the end omega_c of the vDOS",
+                  units="1/t0", symbol="\\omega_c", reference="Sect. 4.3; Figs 4.1, 4.7")
+
+_VDOS_VARIABLES = {
+    "g": {**_G, "long_name": _G["long_name"].replace("per bin", "per bin of each configuration "
+                                                     "and rho by the kernel polynomial method "
+                                                     "(KPM, Jackson kernel)")},
+    "omega_max": _OMEGA_MAX,
+    "fp_omega_max": {**_OMEGA_MAX, "long_name": "verification fingerprint: omega_max"},
+    **_DIAG_META,
+    "realization": _CONFIG, "case": _CASE, "rho": _RHO, "omega": _OMEGA_BIN,
+    "omega_lo": {**_OMEGA_BIN, "long_name": "lower edge of the frequency bin"},
+    "omega_hi": {**_OMEGA_BIN, "long_name": "upper edge of the frequency bin"},
+}
+
+_MODE_ENERGY = ("the energy of a unit-normalised eigenvector taken as a velocity, 2 K + Q = "
+                "1/(2N) for every mode")
+_MODES_VARIABLES = {
+    "count": dict(long_name="number of normal modes in the frequency bin (dense "
+                            "eigen-decomposition)", units="1", symbol="", reference="Fig 4.6"),
+    "K_sum": dict(long_name="sum over the modes in the bin of K = (K_x + K_y)/2, the "
+                            "translational part of " + _MODE_ENERGY, units="1", symbol="K",
+                  reference="Sect. 4.4; Fig 4.6"),
+    "Q_sum": dict(long_name="sum over the modes in the bin of Q, the rotational part of "
+                  + _MODE_ENERGY, units="1", symbol="Q", reference="Sect. 4.4; Fig 4.6"),
+    "g_dense": {**_G, "long_name": "vDOS from dense eigenvalues (numpy.linalg.eigh) of the same "
+                                   "configurations as ch4_vdos: " + _G["long_name"],
+                "reference": "Sect. 4.3; Figs 4.1, 4.6"},
+    "fp_pressure": {**_PRESSURE, "long_name": "verification fingerprint: " +
+                    _PRESSURE["long_name"]},
+    "realization": _CONFIG, "case": _CASE, "rho": _RHO, "omega": _OMEGA_BIN,
+}
+
+_FIT_UNITS = "omega, gamma, se_omega, se_gamma: 1/t0; rms: 1; t_window: t0"
+_VAF = dict(long_name="normalised velocity autocorrelation function (VAF) of the standing wave",
+            units="1", symbol="C_\\alpha(k, t)", reference="Sect. 4.3; Fig 4.2")
+_WAVES_VARIABLES = {
+    "C": {**_VAF, "long_name": "normalised VAF, both k directions averaged (float32)"},
+    "S": dict(long_name="power spectrum of the mode, normalised so that int S cos(omega t) d "
+                        "omega = C(t); both k directions averaged (float32)",
+              units="t0", symbol="S_\\alpha(k, \\omega)", reference="Sect. 4.3; Figs 4.3, 4.5a"),
+    "omega_fit": dict(long_name="frequency of the damped cosine exp(-gamma t) cos(omega t) "
+                                "fitted to C", units="1/t0", symbol="\\omega_\\alpha(k)",
+                      reference="Eq 4.3; Figs 4.4, 4.5b, 4.7"),
+    "gamma_fit": dict(long_name="attenuation coefficient of the damped cosine fitted to C",
+                      units="1/t0", symbol="\\gamma_\\alpha(k)", reference="Eq 4.3; Sect. 4.4"),
+    "omega_unc": dict(long_name="uncertainty of omega_fit: fit SE (+) half the difference of "
+                                "the x and y direction fits", units="1/t0", symbol="",
+                      reference="Eq 4.3"),
+    "gamma_unc": dict(long_name="uncertainty of gamma_fit: fit SE (+) half the difference of "
+                                "the x and y direction fits", units="1/t0", symbol="",
+                      reference="Eq 4.3"),
+    "fit_rms": dict(long_name="rms residual of the fit of Eq 4.3 to C", units="1", symbol="",
+                    reference="Eq 4.3"),
+    "fit_window": dict(long_name="length of the time window of the fit of Eq 4.3", units="t0",
+                       symbol="", reference="Eq 4.3"),
+    "fit_dir": dict(long_name="the fit of Eq 4.3 to each k direction alone, one value per field",
+                    units=_FIT_UNITS, symbol="", reference="Eq 4.3; Table 4.1"),
+    "n_moments": dict(long_name="number of Chebyshev moments of the expansion of cos(t sqrt(A)) "
+                                "of the rho case", units="1", symbol="", reference="Sect. 4.3"),
+    "fp_C": {**_VAF, "long_name": "verification fingerprint: the L-mode VAF at the smallest k at "
+                                  "9 times"},
+    "realization": dict(long_name="rho case number (the blocks' unit); every case is the same "
+                                  "packing, configuration 0", units="1", symbol="",
+                        reference="Sect. 4.3"),
+    "rho": {**_RHO, "long_name": _RHO["long_name"] + " of the case"},
+    "mode": dict(long_name="elastic wave: L longitudinal, TR transverse, RT rotational",
+                 units="1", symbol="\\alpha", reference="Table 4.1"),
+    "k": dict(long_name="wavenumber |k| = 2 pi n_k / L of the standing wave (L the box side)",
+              units="1/d0", symbol="k", reference="Table 4.1; Figs 4.3-4.5"),
+    "n_k": dict(long_name="integer n_k of k = 2 pi n_k / L", units="1", symbol="",
+                reference="Table 4.1"),
+    "time": dict(long_name="time of C", units="t0", symbol="t", reference="Fig 4.2"),
+    "omega": dict(long_name="frequency of S", units="1/t0", symbol="\\omega",
+                  reference="Figs 4.3, 4.5a"),
+    "direction": dict(long_name="direction of the wave vector k (the two rows of each mode in "
+                                "Table 4.1)", units="1", symbol="", reference="Table 4.1"),
+    "field": dict(long_name="quantity of fit_dir: omega, gamma, their SEs, rms residual, time "
+                            "window", units="1", symbol="", reference="Eq 4.3"),
+    "fp_time": dict(long_name="index of the fingerprint sample (every (number of times // 8)-th "
+                              "time)", units="1", symbol="", reference="Sect. 4.3"),
+}
+
+_VAF_CHECK_VARIABLES = {
+    "C_chebyshev": {**_VAF, "long_name": "normalised VAF of one case (rho, mode, n_k, k along x) "
+                                         "of packing 0 by Chebyshev expansion of cos(t sqrt(A))",
+                    "reference": "Eq 4.1; Sect. 4.3"},
+    "C_verlet": {**_VAF, "long_name": "the same VAF by velocity-Verlet integration of Eq 4.1 "
+                                      "with time step dt", "reference": "Eq 4.1; Sect. 4.3"},
+    "fp_C": {**_VAF, "long_name": "verification fingerprint: C_chebyshev",
+             "reference": "Eq 4.1; Sect. 4.3"},
+    "time": dict(long_name="time of the VAF", units="t0", symbol="t", reference="Sect. 4.3"),
+    "dt": dict(long_name="velocity-Verlet time step", units="t0", symbol="\\Delta t",
+               reference="Eq 4.1"),
+    "realization": dict(long_name="realization number (only 0: one calculation)", units="1",
+                        symbol="", reference="Sect. 4.3"),
+}
+
+_SEED = Param("seed of the packings: configuration r is placed at random with a seed drawn from "
+              "SeedSequence(seed, spawn_key=(r, 0)) and relaxed by FIRE (Sect. 4.2)", "int",
+              lo=0)
+_PHI = Param("area fraction phi (Sect. 4.2; thesis 0.9): above jamming (~0.84 for this mixture) "
+             "and at most 0.95, above which overlaps stretch the harmonic model (packing.py)",
+             "float", lo=0.85, hi=0.95)
+_RATIO = Param("size ratio d_L/d_S of the 50:50 mixture (Sect. 4.2; thesis 1.4, against "
+               "crystallization: near 1 the packing may order)", "float", lo=1.0, hi=2.0)
+_TOL = Param("FIRE stops once max |a| < tol (Sect. 4.2; thesis 1e-6 k_n d0/m); FIRE fails "
+             "loudly if it cannot reach it in 200000 steps", "float", lo=1e-9, hi=1e-4,
+             units="d0/t0^2")
+_PRESTRESS = Param("keep the prestress term -(k_n xi/r)(I - n n^T) of the normal contacts in the "
+                   "dynamical matrix of Eq 4.2 (the thesis does not say; a ~3 % correction at "
+                   "phi = 0.9, dynmat.py)", "bool")
+_RHO_RANGE = ("rho = 0 is the frictionless packing without rotations; at most 2 (the thesis's "
+              "range: omega_c ~ 6.6/t0 at rho = 2, the vDOS bins end at 7.5/t0 and the spectra "
+              "at 8/t0)")
+_RHO_MEANING = "stiffness ratio rho = k_t/k_n (Sect. 4.3); " + _RHO_RANGE
+_RHOS = Param("stiffness ratios rho = k_t/k_n in increasing order, one case each (Sect. 4.3); "
+              + _RHO_RANGE, "floats", lo=0.0, hi=2.0, min_len=1, max_len=10)
+_PACKING_PARAMETERS = dict(seed=_SEED, phi=_PHI, ratio=_RATIO, tol=_TOL, prestress=_PRESTRESS)
+
+_VDOS_PARAMETERS = {
+    **_PACKING_PARAMETERS, "rhos": _RHOS,
+    "n": Param("number of disks N of each configuration, even (50:50 mixture; Sect. 4.3, thesis "
+               "2048)", "int", lo=64, hi=8192),
+    "realizations": Param("number of configurations averaged (Sect. 4.3; thesis 100)", "int",
+                          lo=2, hi=500),
+    "block_size": Param("configurations per block (the checkpoint unit; values do not depend "
+                        "on it)", "int", lo=1, hi=100),
+    "n_moments": Param("Chebyshev moments of the kernel polynomial method (frequency resolution "
+                       "~ pi omega_max / n_moments; not stated in the thesis)", "int", lo=128,
+                       hi=8192),
+    "n_vectors": Param("random vectors of the stochastic trace of the kernel polynomial method",
+                       "int", lo=1, hi=64),
+}
+_MODES_PARAMETERS = {
+    **_PACKING_PARAMETERS, "rhos": _RHOS,
+    "n": Param("number of disks N, even (Sect. 4.4; thesis 2048); dense eigen-decomposition of "
+               "a 3N x 3N matrix: N = 4096 takes 1.2 GB and minutes per case", "int", lo=64,
+               hi=4096),
+    "realizations": Param("number of configurations decomposed (Fig 4.6; the first ones of "
+                          "ch4_vdos for the same seed, n and packing parameters)", "int", lo=1,
+                          hi=10),
+}
+_WAVES_PARAMETERS = {
+    **_PACKING_PARAMETERS,
+    "rhos": Param(_RHOS.meaning + "; must include 0, 0.2 and 1, the cases Figs 4.2, 4.3 and 4.5 "
+                  "draw", "floats", lo=0.0, hi=2.0, min_len=3, max_len=10),
+    "n": Param("number of disks N of the one packing, even (Sect. 4.3; thesis 32768)", "int",
+               lo=64, hi=65536),
+    "n_ks": Param("wavenumbers k = 2 pi n_k / L of the standing waves (Table 4.1), increasing "
+                  "integers up to L/(2 d0), i.e. k d0 <= pi, the zone boundary of Sect. 4.4 "
+                  "(N = 32768: L = 171.4 d0, n_k <= 85); the cost is linear in their number",
+                  "ints", lo=1, min_len=2),
+    "t_max": Param("time span of the VAFs C(k, t) and of the fits of Eq 4.3 (thesis profile "
+                   "200); the number of Chebyshev moments grows linearly with it", "float",
+                   lo=20.0, hi=1000.0, units="t0"),
+}
+_VAF_CHECK_PARAMETERS = {
+    **_PACKING_PARAMETERS,
+    "n": Param("number of disks N of packing 0, even (Sect. 4.3; thesis 32768)", "int", lo=64,
+               hi=65536),
+    "n_k": Param("wavenumber k = 2 pi n_k / L of the checked VAF, at most L/(2 d0) (k d0 <= "
+                 "pi); thesis profile 33, the k d0 ~ 0.38 pi of Fig 4.2", "int", lo=1),
+    "rho": Param(_RHO_MEANING, "float", lo=0.0, hi=2.0),
+    "mode": Param("elastic wave of the checked VAF (Table 4.1); RT needs rho > 0", "str",
+                  choices=tuple(W.MODES)),
+    "dts": Param("velocity-Verlet time steps compared with the Chebyshev VAF, each dividing the "
+                 "output step 0.1 (stable below 2/omega_max ~ 0.3 at rho = 2)", "floats",
+                 lo=0.001, hi=0.1, min_len=1, max_len=4, units="t0"),
+    "t_max": Param("time span of the checked VAF (Verlet cost ~ t_max / dt)", "float", lo=5.0,
+                   hi=200.0, units="t0"),
+}
+
+
+def _check_n(p):
+    """An even number of disks (the 50:50 mixture, packing.bidisperse_diameters)."""
+    if p["n"] % 2:
+        raise ValueError(f"n must be even (a 50:50 mixture), got {p['n']}")
+
+
+def _check_increasing(name, values):
+    """A coordinate list must hold distinct values in increasing order."""
+    if any(b <= a for a, b in zip(values, values[1:])):
+        raise ValueError(f"{name} must be strictly increasing (one coordinate value each), "
+                         f"got {list(values)}")
+
+
+def _n_k_max(p) -> int:
+    """Largest n_k with k d0 = 2 pi n_k / L <= pi (the zone boundary, Sect. 4.4)."""
+    return int(np.floor(make_box(p) / 2))
+
+
+def _check_configs(p):
+    """ch4_vdos, ch4_modes: even n, distinct increasing rhos (the case coordinate)."""
+    _check_n(p)
+    _check_increasing("rhos", p["rhos"])
+
+
+def _check_waves(p):
+    """ch4_waves: even n; distinct rhos with the figures' 0, 0.2 and 1; increasing n_ks within
+    the zone boundary."""
+    _check_configs(p)
+    missing = sorted({0.0, 0.2, 1.0} - set(map(float, p["rhos"])))
+    if missing:
+        raise ValueError(f"rhos must include 0, 0.2 and 1 (Figs 4.2, 4.3, 4.5), got "
+                         f"{p['rhos']} (missing {missing})")
+    _check_increasing("n_ks", p["n_ks"])
+    if max(p["n_ks"]) > _n_k_max(p):
+        raise ValueError(f"n_ks must be <= {_n_k_max(p)} (k d0 <= pi for n = {p['n']}, L = "
+                         f"{make_box(p):.4g}), got max {max(p['n_ks'])}")
+
+
+def _check_vaf(p):
+    """ch4_vaf_check: even n, n_k within the zone boundary, RT with rho > 0, Verlet steps that
+    divide the output step."""
+    _check_n(p)
+    if p["n_k"] > _n_k_max(p):
+        raise ValueError(f"n_k must be <= {_n_k_max(p)} (k d0 <= pi for n = {p['n']}), got "
+                         f"{p['n_k']}")
+    if p["mode"] == "RT" and p["rho"] <= 0:
+        raise ValueError(f"rho must be > 0 for mode RT (no tangential springs, no rotational "
+                         f"wave), got rho = {p['rho']}")
+    for dt in p["dts"]:
+        if abs(p["dt_out"] / dt - round(p["dt_out"] / dt)) > 1e-9:
+            raise ValueError(f"every dts entry must divide the output step {p['dt_out']}, got "
+                             f"{dt}")
+
+
+# ------------------------------------------------------------------------------------------
 # specs
 
 COMMON = dict(seed=20184, phi=PHI, ratio=RATIO, tol=TOL, omega_edges=list(OMEGA_EDGES),
@@ -404,6 +651,7 @@ SPECS = [
             **COMMON),
         block=_vdos_block, arguments=_vdos_arguments, reduce=_vdos_reduce,
         fingerprint=("omega_max",), figures=("Fig 4.1", "Fig 4.7"),
+        variables=_VDOS_VARIABLES, parameters=_VDOS_PARAMETERS, check=_check_configs,
     ),
     DatasetSpec(
         name="ch4_modes", chapter=4, model_version=MODEL_VERSION,
@@ -414,6 +662,7 @@ SPECS = [
             **COMMON),
         block=_modes_block, arguments=_modes_arguments, block_size=1, reduce=_modes_reduce,
         fingerprint=_modes_fingerprint, figures=("Fig 4.6",),
+        variables=_MODES_VARIABLES, parameters=_MODES_PARAMETERS, check=_check_configs,
     ),
     DatasetSpec(
         name="ch4_waves", chapter=4, model_version=MODEL_VERSION,
@@ -426,6 +675,7 @@ SPECS = [
         block=_waves_block, arguments=_waves_arguments, count=_n_rhos, block_size=1,
         reduce=_waves_reduce, fingerprint=_waves_fingerprint,
         figures=("Fig 4.2", "Fig 4.3", "Fig 4.4", "Fig 4.5", "Fig 4.7", "Table 4.1"),
+        variables=_WAVES_VARIABLES, parameters=_WAVES_PARAMETERS, check=_check_waves,
     ),
     DatasetSpec(
         name="ch4_vaf_check", chapter=4, model_version=MODEL_VERSION,
@@ -435,5 +685,6 @@ SPECS = [
             thesis=dict(n=32768, n_k=33, t_max=60.0),
             rho=1.0, mode="L", dts=[0.02, 0.01], dt_out=0.1, **COMMON),
         reduce=_vaf_check_reduce, fingerprint=_vaf_check_fingerprint, figures=(),
+        variables=_VAF_CHECK_VARIABLES, parameters=_VAF_CHECK_PARAMETERS, check=_check_vaf,
     ),
 ]

@@ -60,12 +60,13 @@ import xarray as xr
 
 from granwave_core.chain import (
     FRONT_MARKERS,
+    STIFFNESS_FORMS,
     contact_forces,
     front_markers,
     hertz_impulse,
     sample_masses,
 )
-from granwave_core.datasets import DatasetSpec
+from granwave_core.datasets import DatasetSpec, Param
 from granwave_core.ensemble import realization_rng
 from granwave_core.stats import jackknife_blocks
 
@@ -176,7 +177,7 @@ def fronts_reduce(p, res):
                          for r in ("sample", "interp")], -2)
     tidx = [particles.index(q) for q in p["trace_particles"]]
     case_names = [f"xi={x:g}, v0={v:g}" for x, v in cases]
-    ds = xr.Dataset(
+    return xr.Dataset(
         {
             "u_mean": (("case", "trace_particle", "time"), mean[:, tidx].astype(np.float32)),
             "u_single": (("case", "trace_particle", "time"), single[:, tidx].astype(np.float32)),
@@ -197,9 +198,6 @@ def fronts_reduce(p, res):
                "energy_drift": float(np.max(drift)), "opened": 0,
                "description": "Coherent front of the nonlinear Hertz chain (Chapter 5)"},
     )
-    ds["energy_drift"].attrs["long_name"] = "max relative drift of the wave energy (Verlet)"
-    ds["markers"].attrs["long_name"] = "front markers of the ensemble-mean displacement"
-    return ds
 
 
 # ------------------------------------------------------------------------------------------
@@ -307,25 +305,20 @@ def photo_reduce(p, res):
     t = np.linspace(0.0, p["t_max"], p["n_t"])
     return xr.Dataset(
         {
-            "force": (("chain", "contact", "time"), r["force"].astype(np.float32),
-                      {"long_name": "dynamic contact force F_c - 1 (static force 1)"}),
+            "force": (("chain", "contact", "time"), r["force"].astype(np.float32)),
             "masses": (("chain", "particle"), r["masses"]),
-            "peak": (("chain", "particle"), r["fp_peak"],
-                     {"long_name": "first-lobe peak of F_c - 1 on the far-side contact c = p"}),
+            "peak": (("chain", "particle"), r["fp_peak"]),
             "peak_time": (("chain", "particle"), r["peak_time"]),
             "lobe": (("chain", "particle", "edge"), r["lobe"]),
-            "peak_long": (("chain", "particle"), r["peak_long"],
-                          {"long_name": f"same, chain continued to {p['n_long']} particles"}),
+            "peak_long": (("chain", "particle"), r["peak_long"]),
             "threshold": (("chain",), r["threshold"]),
             "fit_a": (("chain", "pmax"), np.asarray(fits["a"])),
             "fit_a_se": (("chain", "pmax"), np.asarray(fits["a_se"])),
             "fit_b": (("chain", "pmax"), np.asarray(fits["b"])),
             "fit_b_se": (("chain", "pmax"), np.asarray(fits["b_se"])),
             "fit_rms_log_residual": (("chain", "pmax"), np.asarray(fits["rms_log_residual"])),
-            "energy_drift": (("chain",), r["energy_drift"],
-                             {"long_name": "relative energy drift of the Verlet run"}),
-            "min_overlap_ratio": (("chain",), r["min_overlap_ratio"],
-                                  {"long_name": "min over contacts and time of delta / Delta"}),
+            "energy_drift": (("chain",), r["energy_drift"]),
+            "min_overlap_ratio": (("chain",), r["min_overlap_ratio"]),
             "fp_peak": (("realization", "chain", "particle"), res["fp_peak"]),
         },
         coords=dict(chain=list(CHAINS), contact=np.arange(n + 1), particle=pnum,
@@ -337,6 +330,196 @@ def photo_reduce(p, res):
                "description": "SIMULATION (1D Hertz chain) in place of the photoelastic "
                               "experiments of Sect. 5.4-5.5; not the experiment"},
     )
+
+
+# ------------------------------------------------------------------------------------------
+# metadata (CF attributes of every stored variable) and the parameters a user may set
+#
+# Units (Sect. 5.2.1): mass m0 = the mean mass (b = m / m0), length d0 = the characteristic
+# static overlap Delta_o (u = u~ / Delta_o), time t0 = t_c; forces in m0 d0/t0^2, which is the
+# static contact force (every contact carries the force 1 at rest, Eq 5.6).
+
+_FORCE = "m0 d0/t0^2"
+
+_BLOCK = dict(long_name="block number b (realizations b*block_size .. (b+1)*block_size - 1), "
+                        "the unit of the delete-one-block jackknife", units="1", symbol="",
+              reference="Sect. 5.2.5")
+_MARKERS = ("front markers of the ensemble-mean displacement of each recorded particle: the "
+            "times of 10 % and 50 % of the peak before it, of the peak, of 50 % and 10 % after "
+            "it and of the first zero crossing after it (NaN: not found before the far-wall "
+            "reflection can arrive)")
+_FRONTS_VARIABLES = {
+    "u_mean": dict(long_name="ensemble-mean displacement of the traced particles (float32; the "
+                             "ordered cases are one deterministic run)", units="d0",
+                   symbol="\\langle u^{(i)}(t) \\rangle", reference="Eq 5.3; Figs 5.3-5.7"),
+    "u_single": dict(long_name="displacement of the traced particles in realization 0 (float32)",
+                     units="d0", symbol="u^{(i)}(t)", reference="Eq 5.3; Figs 5.1, 5.3"),
+    "markers": dict(long_name=_MARKERS, units="t0", symbol="t_{peak}, t_{50\\%}",
+                    reference="Sect. 5.3.1; Fig 5.4; Eq 5.16"),
+    "markers_jk": dict(long_name="delete-one-block jackknife replicates of markers (picked on "
+                                 "the ensemble mean without block b; the ordered cases repeat "
+                                 "their one run)", units="t0", symbol="t_{peak}, t_{50\\%}",
+                       reference="Sect. 5.3.1; Fig 5.4"),
+    "realizations_used": dict(long_name="realizations averaged in each case (1: the "
+                                        "deterministic ordered chain)", units="1", symbol="",
+                              reference="Sect. 5.2.5"),
+    "energy_drift": dict(long_name="max relative drift of the wave energy (Verlet) in each case",
+                         units="1", symbol="", reference="Sect. 5.2.3"),
+    "block_count": dict(long_name="number of realizations in each block", units="1", symbol="",
+                        reference="Sect. 5.2.5"),
+    "fp_umax": dict(long_name="verification fingerprint: peak displacement of the middle "
+                              "recorded particle per realization and case (NaN for the ordered "
+                              "cases, which the reduction computes)", units="d0", symbol="",
+                    reference="Eq 5.3"),
+    "case": dict(long_name="label 'xi=<xi>, v0=<v0>' of the (disorder, impulse) case", units="1",
+                 symbol="", reference="Sect. 5.3"),
+    "case_xi": dict(long_name="disorder parameter of the case: standard deviation of the normal "
+                              "mass distribution (truncated to b > 0, each chain scaled by its "
+                              "own mean)", units="1", symbol="\\xi", reference="Eq 5.15"),
+    "case_v0": dict(long_name="impulse velocity of particle 1 in the case", units="d0/t0",
+                    symbol="v_o", reference="Sect. 5.3; Figs 5.6, 5.9, 5.11"),
+    "particle": dict(long_name="recorded particle number i (40 log-spaced, every 8th and the "
+                               "traced ones)", units="1", symbol="i",
+                     reference="Figs 5.8-5.11"),
+    "trace_particle": dict(long_name="particle number i whose whole u(t) is stored", units="1",
+                           symbol="i", reference="Figs 5.1, 5.3-5.7"),
+    "rule": dict(long_name="marker refinement: sample = the grid sample, interp = interpolated "
+                           "between samples", units="1", symbol="", reference="Sect. 5.3.1"),
+    "marker": dict(long_name="front marker: 10%L, 50%L (rising side), peak, 50%R, 10%R (falling "
+                             "side), ZC (first zero crossing after the peak)", units="1",
+                   symbol="", reference="Fig 5.4"),
+    "time": dict(long_name="output time, every n_sub Verlet steps", units="t0", symbol="t",
+                 reference="Sect. 5.3"),
+    "block": _BLOCK,
+    "realization": dict(long_name="realization number r (masses from SeedSequence(seed, "
+                                  "spawn_key=(r, 0)), the same for every case of a xi)",
+                        units="1", symbol="", reference="Sect. 5.2.5"),
+}
+
+_SIM = "Sect. 5.5; Figs 5.17-5.18 (simulated)"
+_FIT = "least-squares fit log F_p = log a - b p over p = 1..pmax"
+_PHOTO_VARIABLES = {
+    "force": dict(long_name="dynamic contact force F_c - 1 (static force 1) of contact c, "
+                            "between particles c and c + 1 (float32)", units=_FORCE,
+                  symbol="F_c - 1", reference="Eq 3.1; Figs 5.17a, 5.18a (simulated)"),
+    "masses": dict(long_name="scaled masses (mono: all 1; bi: alternating big / small, b ~ r^3, "
+                             "mean 1)", units="m0", symbol="b^{(p)}", reference="Sect. 5.5"),
+    "peak": dict(long_name="first-lobe peak of F_c - 1 on the far-side contact c = p",
+                 units=_FORCE, symbol="F_p", reference=_SIM),
+    "peak_time": dict(long_name="time of the first-lobe peak", units="t0", symbol="",
+                      reference=_SIM),
+    "lobe": dict(long_name="start and end time of the first compressive lobe (F_c - 1 above the "
+                           "threshold)", units="t0", symbol="", reference=_SIM),
+    "peak_long": dict(long_name="same, chain continued to n_long particles (attribute n_long): "
+                                "the first-lobe peak without the far-wall reflection",
+                      units=_FORCE, symbol="F_p", reference=_SIM),
+    "threshold": dict(long_name="lobe threshold: lobe_fraction times the largest dynamic force "
+                                "at any contact", units=_FORCE, symbol="", reference=_SIM),
+    "fit_a": dict(long_name=f"amplitude a of the {_FIT}", units=_FORCE, symbol="a",
+                  reference=_SIM),
+    "fit_a_se": dict(long_name="standard error of fit_a from the residual variance (a "
+                               "deterministic chain: the quality of the exponential, not noise)",
+                     units=_FORCE, symbol="", reference=_SIM),
+    "fit_b": dict(long_name=f"decay rate b per particle of the {_FIT}", units="1", symbol="b",
+                  reference=_SIM),
+    "fit_b_se": dict(long_name="standard error of fit_b from the residual variance", units="1",
+                     symbol="", reference=_SIM),
+    "fit_rms_log_residual": dict(long_name="rms residual of log F_p about the fit", units="1",
+                                 symbol="", reference=_SIM),
+    "energy_drift": dict(long_name="relative energy drift of the Verlet run", units="1",
+                         symbol="", reference="Sect. 5.2.3"),
+    "min_overlap_ratio": dict(long_name="min over contacts and time of delta / Delta (> 0: no "
+                                        "contact opened)", units="1", symbol="\\delta/\\Delta",
+                              reference="Eq 5.6"),
+    "fp_peak": dict(long_name="verification fingerprint: peak", units=_FORCE, symbol="F_p",
+                    reference=_SIM),
+    "chain": dict(long_name="arrangement: mono (equal masses) or bi (alternating big / small, "
+                            "radius ratio radius_ratio)", units="1", symbol="",
+                  reference="Sect. 5.5"),
+    "contact": dict(long_name="contact number c = 0..N between particles c and c + 1 (0 and "
+                              "N + 1 are the walls)", units="1", symbol="c",
+                    reference="Eq 3.1"),
+    "particle": dict(long_name="particle number p (1 = the plunger side)", units="1",
+                     symbol="p", reference="Sect. 5.5"),
+    "time": dict(long_name="output time", units="t0", symbol="t", reference=_SIM),
+    "pmax": dict(long_name="last particle p of the exponential fit", units="1", symbol="",
+                 reference=_SIM),
+    "edge": dict(long_name="start or end of the first lobe", units="1", symbol="",
+                 reference=_SIM),
+    "realization": dict(long_name="realization number (only 0: the arrangement is "
+                                  "deterministic)", units="1", symbol="", reference=_SIM),
+}
+
+#: Largest number of blocks, and of bytes the block sums and one block's run may take.
+_MAX_BLOCKS = 200
+_MAX_BYTES = 12 * 2**30
+
+_DT = Param("velocity-Verlet time step (Sect. 5.3: 9.7656e-4 = 1/1024); a run raises if it "
+            "exceeds the stability bound of its chain (integrate.max_stable_dt)", "float",
+            lo=2.0**-14, hi=2.0**-7, units="t0")
+_FRONTS_PARAMETERS = {
+    "seed": Param("seed of the random masses: realization r draws from SeedSequence(seed, "
+                  "spawn_key=(r, 0)), the same variates for every case (Sect. 5.2.5)", "int",
+                  lo=0),
+    "n": Param("chain length N (Sect. 5.3; thesis 512); at least 400: the width exponent is "
+               "fitted over particles 32-400 (analysis.FIT_RANGE)", "int", lo=400, hi=4096),
+    "t_max": Param("time span (Sect. 5.3: 512 units); the front passes particle 400, the end of "
+                   "the width fit, near t ~ 330-400", "float", lo=512.0, hi=4096.0, units="t0"),
+    "dt": _DT,
+    "form": Param("Hertz stiffness: B7 = Eq B.7 (radius ~ b^(1/3)), 3.6 = Eqs 3.6 / 5.4 as "
+                  "printed (errata)", "str", choices=STIFFNESS_FORMS),
+    "trace_particles": Param("particles whose whole u(t) is stored, increasing, <= N (Figs 5.1, "
+                             "5.3-5.7 draw 100 and 150)", "ints", lo=1, min_len=1, max_len=8),
+    "realizations": Param("number of realizations of the ensemble average < > (Sect. 5.2.5; "
+                          "thesis 500)", "int", lo=2, hi=2000),
+    "block_size": Param("realizations per block of the delete-one-block jackknife (realizations "
+                        "must be a multiple of it, 2 to 200 blocks)", "int", lo=1, hi=1000),
+}
+_PHOTO_PARAMETERS = {
+    "n": Param("particles of the simulated chain (Sect. 5.4: 12 discs); at least 12, the fits "
+               "use p = 1..10, 11 and 12", "int", lo=12, hi=64),
+    "n_long": Param("the same arrangement continued to n_long > n particles, whose first lobes "
+                    "no far-wall reflection reaches", "int", lo=16, hi=1024),
+    "radius_ratio": Param("radius ratio small / big of the bidisperse chain (Sect. 5.5: 0.8 cm / "
+                          "2 cm = 0.4)", "float", lo=0.1, hi=1.0),
+    "v0": Param("impulse velocity of particle 1, the plunger side; the run raises if a contact "
+                "opens", "float", lo=1e-4, hi=0.2, units="d0/t0"),
+    "dt": _DT,
+    "t_max": Param("time span of the run, at least 2 n so that the first lobe of the last "
+                   "contact is complete", "float", lo=16.0, hi=512.0, units="t0"),
+    "lobe_fraction": Param("the first lobe of a contact is its first interval with F_c - 1 above "
+                           "lobe_fraction times the largest dynamic force at any contact",
+                           "float", lo=0.01, hi=0.5),
+}
+
+
+def _check_fronts(p):
+    """ch5_fronts: equal blocks (``stats.jackknife_se`` weighs blocks equally), traced particles
+    in the chain, and the block sums and one block's run within _MAX_BYTES."""
+    r, b = p["realizations"], p["block_size"]
+    if r % b or not 2 <= r // b <= _MAX_BLOCKS:
+        raise ValueError(f"realizations must be a multiple of block_size = {b} giving 2 to "
+                         f"{_MAX_BLOCKS} blocks, got realizations = {r} ({r / b:g} blocks)")
+    tr = list(p["trace_particles"])
+    if any(q2 <= q1 for q1, q2 in zip(tr, tr[1:])) or max(tr) > p["n"]:
+        raise ValueError(f"trace_particles must be increasing particle numbers <= n = {p['n']}, "
+                         f"got {tr}")
+    n_p = len(record_particles(p["n"], tr))
+    n_t = time_grid(p["t_max"], p["dt"], p["n_sub"]).size
+    need = 8 * n_p * n_t * (2 * (r // b) * len(p["cases"]) + 2 * b)
+    if need > _MAX_BYTES:
+        raise ValueError(f"the block sums and a block's run need {need / 2**30:.1f} GiB, expected "
+                         f"<= {_MAX_BYTES / 2**30:g} GiB: fewer blocks, a smaller n or t_max")
+
+
+def _check_photo(p):
+    """ch5_photo_sim: a continued chain longer than the chain, and a run long enough for every
+    first lobe."""
+    if p["n_long"] <= p["n"]:
+        raise ValueError(f"n_long must be > n = {p['n']}, got {p['n_long']}")
+    if p["t_max"] < 2 * p["n"]:
+        raise ValueError(f"t_max must be >= 2 n = {2 * p['n']} (the first lobes), got "
+                         f"{p['t_max']}")
 
 
 PHOTO_ARGUMENTS = ("n", "n_long", "radius_ratio", "v0", "dt", "t_max", "n_t", "lobe_fraction")
@@ -356,6 +539,7 @@ SPECS = [
         block=fronts_block, arguments=fronts_arguments, reduce=fronts_reduce,
         fingerprint=("fp_umax",),
         figures=tuple(f"Fig 5.{k}" for k in (1, 3, 4, 5, 6, 7, 8, 9, 10, 11)) + ("Fig 1.3",),
+        variables=_FRONTS_VARIABLES, parameters=_FRONTS_PARAMETERS, check=_check_fronts,
     ),
     DatasetSpec(
         name="ch5_photo_sim", chapter=5, model_version=PHOTO_MODEL_VERSION,
@@ -367,5 +551,6 @@ SPECS = [
         block=photo_block, arguments=lambda p: {k: p[k] for k in PHOTO_ARGUMENTS},
         count=1, block_size=1, reduce=photo_reduce, fingerprint=("fp_peak",),
         figures=("Fig 5.17", "Fig 5.18"),
+        variables=_PHOTO_VARIABLES, parameters=_PHOTO_PARAMETERS, check=_check_photo,
     ),
 ]
