@@ -97,7 +97,9 @@ def styled(func):
 
 
 def label_panels(axes, start="a"):
-    """Write (a), (b), ... in the top-left corner of each axis."""
+    """Write (a), (b), ... in the top-left corner of each axis, on a white box so the label
+    stays visible on images and dense curves alike."""
     for i, ax in enumerate(getattr(axes, "flat", axes)):
         ax.text(0.02, 0.96, f"({chr(ord(start) + i)})", transform=ax.transAxes, va="top",
-                ha="left", fontsize=9, fontweight="bold")
+                ha="left", fontsize=9, fontweight="bold",
+                bbox=dict(facecolor="white", edgecolor="none", alpha=0.85, pad=1.5))

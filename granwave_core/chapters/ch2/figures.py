@@ -26,14 +26,6 @@ def _xi_label(xi):
     return rf"$\xi$ = {float(xi):g}"
 
 
-def _labels(axes):
-    """Panel labels (style.label_panels) on a white box, visible on images and curves alike."""
-    axes = list(getattr(axes, "flat", axes))
-    label_panels(axes)
-    for ax in axes:
-        ax.texts[-1].set_bbox(dict(facecolor="white", edgecolor="none", alpha=0.85, pad=1.5))
-
-
 def _se(replicates):
     """Jackknife SE over the leading ``block`` axis of a DataArray of replicates."""
     return jackknife_se(replicates.transpose("block", ...).values, axis=0)
@@ -60,7 +52,7 @@ def fig2_3(hertz):
         ax.set_xlabel("t")
         ax.set_ylabel("u")
     _legend_below(fig, axes[0].get_legend_handles_labels()[0], 2)
-    _labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -91,7 +83,7 @@ def fig2_4(hertz):
             handles.setdefault(lab, h)
     fig.legend(handles.values(), handles.keys(), loc="outside lower center", ncol=3,
                frameon=False)
-    _labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -114,7 +106,7 @@ def fig2_5(traces):
             ax.set_xlabel("t")
             ax.set_ylabel(r"$\langle u \rangle$")
     _legend_below(fig, axes[0, 0].get_legend_handles_labels()[0], 2)
-    _labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -145,7 +137,7 @@ def fig2_6(traces, big):
             ax.set_ylabel(r"$\langle u \rangle$")
     for row in (0, 1):
         axes[row, 1].legend(loc="upper left", bbox_to_anchor=(1.02, 1), borderaxespad=0)
-    _labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -186,7 +178,7 @@ def fig2_7(traces, peaks, method="interp"):
                + [Line2D([], [], color=xi_color(x), label=_xi_label(x) + " (f)")
                   for x in peaks["xi"].values])
     _legend_below(fig, handles, 4)
-    _labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -212,7 +204,7 @@ def fig2_8(traces, method="interp"):
     handles = axes[0, 0].get_legend_handles_labels()[0]
     handles.append(Line2D([], [], color="0.3", label="thesis, Table 2.6", **THESIS_MARK))
     _legend_below(fig, handles, 7)
-    _labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -256,7 +248,7 @@ def fig2_9(fft, spectral):
     _legend_below(fig, [Line2D([], [], color="0.5" if h.get_color() == "w" else h.get_color(),
                                ls=h.get_linestyle(), lw=h.get_linewidth(), label=h.get_label())
                         for h in handles], 2)
-    _labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -323,7 +315,7 @@ def fig2_12(spectral):
     axes[1].set_ylabel(r"$\langle L\rangle(\omega=1) / L_{max}$")
     for ax in axes:
         ax.set_xlabel(r"$\xi$")
-    _labels(axes)
+    label_panels(axes)
     return fig
 
 
@@ -354,7 +346,7 @@ def fig2_13(spectral):
         ax.set_xlabel(r"$\omega$")
     axes[1, 1].axis("off")
     axes[1, 1].legend(*panels[0].get_legend_handles_labels(), loc="center", frameon=False)
-    _labels(panels)
+    label_panels(panels)
     return fig
 
 

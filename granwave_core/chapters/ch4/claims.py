@@ -425,7 +425,7 @@ def claims(get) -> list[C.ClaimResult]:
         add(cid, "Fig 4.4, Sect 4.4", desc_fit + f"; tolerance max(3 SE, printed {p:g})",
             th[cid]["value"], fit[key], fit["se_" + key], t["value"],
             C.combine_readings(readings), null=null_words, null_value=null, null_rejected=rej0,
-            readings=readings, tolerance_parts=t)
+            readings=readings, tolerance_parts=t, errata="errata-ch4-eq47")
     out.append(C.ClaimResult(
         id="ch4.c_t", chapter=CHAPTER, source="Figs 4.5, 4.7, Eq 4.4",
         description=(f"c_t of Eq 4.4 fitted to {fit['n_tr']} TR frequencies with k d0 <= pi/2 "
