@@ -17,8 +17,11 @@ exclude_patterns: [_build, Thumbs.db, .DS_Store, "**.ipynb_checkpoints", "*.ipyn
 # Execution: every chapter notebook is executed on every build (no stale outputs).
 # The profile is chosen by the environment variable GRANWAVE_PROFILE (thesis by default;
 # `make book` sets it); thesis-profile data are read from the committed files under data/.
+# "cache": granwave_core._sphinx_html empties the jupyter-cache (_build/.jupyter_cache) and
+# executes every notebook page into it, $GRANWAVE_BOOK_WORKERS at a time (default: the CPUs),
+# before Sphinx reads them; MyST-NB then takes the outputs from there.
 execute:
-  execute_notebooks: force
+  execute_notebooks: cache
   timeout: 1200            # seconds per cell
   allow_errors: false      # a cell error fails the build (see nb_execution_raise_on_error)
   stderr_output: show
@@ -86,6 +89,9 @@ sphinx:
     - sphinx-mathjax-offline
     # drops the duplicate inline sphinx-thebe script (a page error in the browser otherwise)
     - granwave_core._sphinx_html
+    # the API reference (book/api.md): numpy-style docstrings, no autosummary stub files
+    - sphinx.ext.autodoc
+    - sphinx.ext.napoleon
   config:
     # Served from _build/html/_static/mathjax/ (the extension copies it there after the build).
     mathjax_path: mathjax/tex-chtml.js
@@ -105,3 +111,10 @@ sphinx:
     # pydata-sphinx-theme logs "Got invalid theme mode" on a first visit unless this is set
     html_context:
       default_mode: auto
+    # API reference: members in source order, signatures without type hints (the docstrings'
+    # Parameters sections give the types), short names
+    autodoc_member_order: bysource
+    autodoc_typehints: none
+    add_module_names: false
+    napoleon_google_docstring: false
+    napoleon_numpy_docstring: true

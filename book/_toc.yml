@@ -22,6 +22,7 @@ parts:
   - caption: Reference
     chapters:
       - file: protocol
+      - file: data
       - file: errata
         sections:
           - file: errata/ch2
@@ -30,5 +31,7 @@ parts:
           - file: errata/ch5
           - file: errata/appendices
       - file: scorecard
+      - file: beyond
       - file: performance
+      - file: api
       - file: references

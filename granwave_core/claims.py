@@ -276,60 +276,87 @@ def evaluate(profile: str | None = None, chapters=None, *, root=None,
     """Evaluate every claim (or those of ``chapters``) on the datasets of ``profile``
     (:func:`granwave_core.datasets.resolve_profile` for None) under data root ``root``.
 
-    ``cache=True`` (the book pages, which evaluate the same claims several times) keeps the
-    results under ``<data root>/.cache/`` keyed by everything they depend on (the package's
+    ``cache=True`` (the book pages, which evaluate the same claims several times, in parallel
+    kernels) keeps the results of each chapter, and of all chapters, in
+    ``<data root>/.cache/claims-<key>.pkl``, keyed by everything they depend on (the package's
     source, ``data/thesis/``, the size and modification time of every dataset file of the
-    profile, the library versions, the profile and the chapters), so a second page reads them
-    instead of recomputing; the tests always recompute.
+    profile, the library versions, the profile and the chapter), so a later page reads them
+    instead of recomputing; one process at a time computes a file (a lock file beside it), so
+    concurrent pages compute each chapter once. The tests always recompute.
     """
     from granwave_core import chapters as chapter_pkgs
     from granwave_core import datasets
 
     profile = datasets.resolve_profile(profile)
-    path = _cache_path(profile, chapters, root) if cache else None
-    if path is not None and path.is_file():
-        import pickle
-
-        try:
-            with open(path, "rb") as f:
-                return pickle.load(f)
-        except Exception:  # an unreadable cache is recomputed
-            pass
-    cache_get: dict[str, Any] = {}
+    loaded: dict[str, Any] = {}
     run = datasets.Run(progress=False)
 
     def get(name):
-        if name not in cache_get:
-            cache_get[name] = datasets.get(name, profile, run, root=root)
-        return cache_get[name]
+        if name not in loaded:
+            loaded[name] = datasets.get(name, profile, run, root=root)
+        return loaded[name]
 
-    out: list[ClaimResult] = []
-    for mod in chapter_pkgs.modules("claims"):
-        if chapters is None or mod.CHAPTER in chapters:
-            out.extend(mod.claims(get))
-    if path is not None:
-        import pickle
+    def compute(wanted):
+        return [r for mod in chapter_pkgs.modules("claims") if wanted(mod.CHAPTER)
+                for r in mod.claims(get)]
 
-        from granwave_core.store import atomic_path
+    if not cache:
+        return compute(lambda ch: chapters is None or ch in chapters)
+    path = _cache_paths(profile, root)
 
-        with atomic_path(path) as tmp, open(tmp, "wb") as f:
-            pickle.dump(out, f)
-        old = sorted(path.parent.glob("claims-*.pkl"), key=lambda q: q.stat().st_mtime)
-        for q in old[:-12]:  # keep the newest few (one per page's chapter selection)
-            q.unlink(missing_ok=True)
+    def chapter(ch):
+        return _cached(path(ch), lambda: compute(lambda c: c == ch))
+
+    if chapters is None:  # the chapter modules are imported only to compute
+        return _cached(path("all"), lambda: [r for mod in chapter_pkgs.modules("claims")
+                                             for r in chapter(mod.CHAPTER)])
+    return [r for ch in sorted(set(chapters)) for r in chapter(ch)]
+
+
+def _cached(path: Path, compute) -> list:
+    """The pickled list at ``path``, else ``compute()`` stored there; the computation holds an
+    exclusive lock (``<path>.lock``), so a second process waits for the first and reads its
+    result. An unreadable file is recomputed; the newest few files are kept."""
+    import fcntl
+    import pickle
+
+    from granwave_core.store import atomic_path
+
+    def read():
+        try:
+            with open(path, "rb") as f:
+                return pickle.load(f)
+        except Exception:  # missing or unreadable: recomputed
+            return None
+
+    out = read()
+    if out is not None:
+        return out
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with open(path.with_name(path.name + ".lock"), "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # released when the file closes (or the process dies)
+        out = read()
+        if out is None:
+            out = compute()
+            with atomic_path(path) as tmp, open(tmp, "wb") as f:
+                pickle.dump(out, f)
+    old = sorted(path.parent.glob("claims-*.pkl"), key=lambda q: q.stat().st_mtime)
+    for q in old[:-24]:  # keep the newest few (a build's chapters, for a few builds)
+        q.unlink(missing_ok=True)
+        q.with_name(q.name + ".lock").unlink(missing_ok=True)
     return out
 
 
-def _cache_path(profile: str, chapters, root) -> Path:
-    """``<data root>/.cache/claims-<key>.pkl`` for :func:`evaluate` (see there)."""
+def _cache_paths(profile: str, root):
+    """``path(chapter)``: the cache file of one chapter's claims (``"all"``: of every chapter)
+    for :func:`evaluate`."""
     import hashlib
 
     from granwave_core import datasets
     from granwave_core.provenance import library_versions
     from granwave_core.thesis_data import THESIS_DIR
 
-    h = hashlib.sha256(repr((profile, sorted(chapters) if chapters else None,
-                             library_versions())).encode())
+    h = hashlib.sha256(repr((profile, library_versions())).encode())
     pkg = Path(__file__).resolve().parent
     for f in sorted([*pkg.rglob("*.py"), *THESIS_DIR.glob("*")]):
         h.update(str(f.relative_to(pkg.parent)).encode() + f.read_bytes())
@@ -337,7 +364,13 @@ def _cache_path(profile: str, chapters, root) -> Path:
     for f in sorted((base / profile).rglob("*.nc")):
         st = f.stat()
         h.update(f"{f.relative_to(base)}:{st.st_size}:{st.st_mtime_ns}".encode())
-    return base / ".cache" / f"claims-{h.hexdigest()[:20]}.pkl"
+
+    def path(chapter) -> Path:
+        c = h.copy()
+        c.update(f"chapter {chapter}".encode())
+        return base / ".cache" / f"claims-{c.hexdigest()[:20]}.pkl"
+
+    return path
 
 
 def trend(values, ses, direction: str, k: float = 2.0) -> tuple[bool, str]:
