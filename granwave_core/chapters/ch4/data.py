@@ -438,6 +438,8 @@ _MODES_VARIABLES = {
     "realization": _CONFIG, "case": _CASE, "rho": _RHO, "omega": _OMEGA_BIN,
 }
 
+#: the six fit fields have different units, which one CF units string cannot express: units
+#: "1" (numbers in each field's unit) and the fields' units in their own attribute
 _FIT_UNITS = "omega, gamma, se_omega, se_gamma: 1/t0; rms: 1; t_window: t0"
 _VAF = dict(long_name="normalised velocity autocorrelation function (VAF) of the standing wave",
             units="1", symbol="C_\\alpha(k, t)", reference="Sect. 4.3; Fig 4.2")
@@ -462,7 +464,8 @@ _WAVES_VARIABLES = {
     "fit_window": dict(long_name="length of the time window of the fit of Eq 4.3", units="t0",
                        symbol="", reference="Eq 4.3"),
     "fit_dir": dict(long_name="the fit of Eq 4.3 to each k direction alone, one value per field",
-                    units=_FIT_UNITS, symbol="", reference="Eq 4.3; Table 4.1"),
+                    units="1", component_units=_FIT_UNITS, symbol="",
+                    reference="Eq 4.3; Table 4.1"),
     "n_moments": dict(long_name="number of Chebyshev moments of the expansion of cos(t sqrt(A)) "
                                 "of the rho case", units="1", symbol="", reference="Sect. 4.3"),
     "fp_C": {**_VAF, "long_name": "verification fingerprint: the L-mode VAF at the smallest k at "
