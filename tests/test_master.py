@@ -56,6 +56,16 @@ def test_procedure2_exact_forms():
     assert np.allclose(col, [-0.3, 0.05], rtol=1e-4)
 
 
+def test_procedure2_rows_fit_only_those_bins_bit_for_bit():
+    t = np.linspace(0, 30, 241)
+    rates = [0.2, 0.3, 0.5]
+    e = np.stack([np.exp(-0.3 * t) + 0.2] + [x * (1 - np.exp(-t / (2 + x))) for x in rates])
+    col, par = procedure2_column(t, e, 0)
+    col2, par2 = procedure2_column(t, e, 0, rows=(0, 2))
+    assert np.array_equal(col2[[0, 2]], col[[0, 2]]) and np.array_equal(par2[[0, 2]], par[[0, 2]])
+    assert np.isnan(col2[[1, 3]]).all() and np.isnan(par2[[1, 3]]).all()
+
+
 def test_master_distance():
     a = np.zeros((2, 4))
     b = np.ones((2, 4))

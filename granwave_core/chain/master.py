@@ -123,13 +123,14 @@ def fit_procedure2_rise(t, e):
         return np.array([np.nan, np.nan]), np.array([np.nan, np.nan])
 
 
-def procedure2_column(t, e, agitated, decay_form="printed"):
+def procedure2_column(t, e, agitated, decay_form="printed", rows=None):
     """Column Q[:, r] from Procedure 2 of Sect. 3.3.2 (the Q of Fig 3.17) plus the fit
-    parameters (B, 2) (x1, y1 in the agitated row, x2, y2 elsewhere)."""
+    parameters (B, 2) (x1, y1 in the agitated row, x2, y2 elsewhere). ``rows``: fit only these
+    receiving bins (the others are NaN); default all."""
     e = np.asarray(e, float)
-    q = np.empty(e.shape[0])
-    par = np.empty((e.shape[0], 2))
-    for s in range(e.shape[0]):
+    q = np.full(e.shape[0], np.nan)
+    par = np.full((e.shape[0], 2), np.nan)
+    for s in range(e.shape[0]) if rows is None else rows:
         if s == agitated:
             (x1, y1), _ = fit_procedure2_decay(t, e[s], decay_form)
             par[s] = x1, y1

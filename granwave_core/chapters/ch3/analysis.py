@@ -230,7 +230,8 @@ def featured_fits(standing, dt_q=None, n_steps=80, t_fit2=40.0, decay_form="prin
 
         def numbers(e):
             c1, _ = fit_procedure1(tf[::step], e[:, ::step], r, n_steps)
-            _, par = procedure2_column(tf[sel2][::step2], e[:, sel2][:, ::step2], r, decay_form)
+            _, par = procedure2_column(tf[sel2][::step2], e[:, sel2][:, ::step2], r, decay_form,
+                                       rows=(r, s))
             return np.array([-c1[r], c1[s], par[r, 0], par[r, 1], par[s, 0], par[s, 1]])
 
         val = numbers(standing["e_fine"].values[list(standing["mode"].values).index(mode)])
@@ -419,7 +420,8 @@ def q_readings(standing, mode, recv):
         sel = tf <= t2 + 1e-9
 
         def p2(e, form=form, sel=sel):
-            _, par = procedure2_column(tf[sel][::step2], e[:, sel][:, ::step2], r, form)
+            _, par = procedure2_column(tf[sel][::step2], e[:, sel][:, ::step2], r, form,
+                                       rows=(r, s))
             return [par[r, 0], par[r, 1], par[s, 0], par[s, 1]]
 
         val, se = with_se(p2)
