@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from granwave_core import datasets
-from granwave_core.store import CHECKSUM_ATTR, ENCODING, CorruptDataError, open_checked, probe
+from granwave_core.store import CHECKSUM_ATTR, ENCODING, CorruptDataError
 
 __all__ = ["Variable", "Entry", "escape", "entry", "entries", "entry_markdown",
            "chapter_markdown", "summary_markdown", "variables_markdown", "parameters_markdown",
@@ -160,7 +160,7 @@ def entry(name, profile: str = "thesis", root=None) -> Entry:
                      variables=_declared_variables(spec))
     try:
         # in a child process first, as the engine does: a damaged file cannot hang us
-        ds = open_checked(path, digest=probe(path))
+        ds = datasets.read_checked(path)
     except CorruptDataError as exc:
         return Entry(**base, state="damaged", reason=str(exc), size=path.stat().st_size,
                      variables=_declared_variables(spec))

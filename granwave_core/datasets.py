@@ -55,6 +55,7 @@ from granwave_core.provenance import canonical_json, canonical_params, dataset_k
 from granwave_core.store import (
     CorruptDataError,
     StaleDataError,
+    _pid_alive,
     atomic_write_netcdf,
     check_fresh,
     move_aside,
@@ -71,6 +72,7 @@ __all__ = [
     "parse_setting",
     "describe",
     "redescribe",
+    "read_checked",
     "custom_files",
     "CustomFile",
     "using",
@@ -617,9 +619,10 @@ def checkpoint_path(name: str, profile: str | None = None, root=None, *, params=
 _READ: dict[tuple, xr.Dataset] = {}
 
 
-def _read(path: Path) -> xr.Dataset:
+def read_checked(path: Path) -> xr.Dataset:
     """:func:`~granwave_core.store.probe` then :func:`~granwave_core.store.open_checked`, once
-    per file version per process (a deep copy each time: callers may change what they get)."""
+    per file version per process (a deep copy each time: callers may change what they get);
+    raises :class:`~granwave_core.store.CorruptDataError` for a damaged file."""
     import zlib
 
     st = path.stat()
@@ -645,7 +648,7 @@ def _check(spec: DatasetSpec, params: dict, path: Path):
     if not path.exists():
         return "missing", None, f"{path} does not exist"
     try:
-        ds = _read(path)
+        ds = read_checked(path)
     except CorruptDataError as exc:
         return "damaged", None, str(exc)
     try:
@@ -718,16 +721,6 @@ def fingerprint(spec: DatasetSpec, params: dict, realizations) -> dict[str, np.n
 
 class DatasetBusyError(RuntimeError):
     """Another live process is computing the same dataset file (its lock file names it)."""
-
-
-def _pid_alive(pid: int) -> bool:
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        return True
-    return True
 
 
 @contextlib.contextmanager
@@ -962,7 +955,7 @@ def custom_files(root=None) -> list[CustomFile]:
         name = path.name[: -len(".nc")].rsplit("-", 1)[0]
         spec, params, settings = every.get(name), {}, ""
         try:
-            ds = open_checked(path, digest=probe(path))
+            ds = read_checked(path)
         except CorruptDataError:
             out.append(CustomFile(name, path, "damaged", "", {}))
             continue

@@ -252,53 +252,61 @@ def atomic_write_netcdf(ds: xr.Dataset, path: str | os.PathLike) -> Path:
     except OSError as exc:
         raise _write_error(path, out, exc) from None
     except Exception as exc:  # h5py reports a full disk as its own error types
-        if "space" in str(exc).lower() or "errno = 28" in str(exc):
+        if _disk_full(exc):
             raise _write_error(path, out, exc) from None
         raise
     return path
+
+
+def _free_bytes(path: Path) -> int | None:
+    """Free bytes on the file system that will hold ``path`` (None if unknown)."""
+    import shutil
+
+    where = next((d for d in (path.parent, *path.parents) if d.exists()), Path.cwd())
+    try:
+        return shutil.disk_usage(where).free
+    except OSError:
+        return None
+
+
+def _no_space(path: Path, need: int, free: int | None) -> OSError:
+    import errno
+
+    have = "unknown" if free is None else f"{free / 1e6:.1f} MB"
+    return OSError(errno.ENOSPC, f"cannot write {path}: no space left on the device (need up to "
+                                 f"{need / 1e6:.1f} MB, free {have}); the previous file, if any, "
+                                 "is unchanged")
+
+
+def _disk_full(exc: BaseException) -> bool:
+    """Whether ``exc`` reports a full disk (an OSError's errno, or h5py's own wording)."""
+    import errno
+
+    return getattr(exc, "errno", None) == errno.ENOSPC or "space" in str(exc).lower() \
+        or "errno = 28" in str(exc)
 
 
 def _check_free_space(path: Path, ds: xr.Dataset) -> None:
     """Refuse a write the file system cannot hold before HDF5 starts it (the library may crash
     on a full disk instead of reporting it): free space must exceed the uncompressed size of
     the data plus 1 MB."""
-    import errno
-    import shutil
-
     need = int(sum(v.nbytes for v in ds.variables.values())) + 2**20
-    where = path.parent if path.parent.exists() else next(
-        (d for d in path.parents if d.exists()), Path.cwd())
-    try:
-        free = shutil.disk_usage(where).free
-    except OSError:
-        return
-    if free < need:
-        raise OSError(errno.ENOSPC, f"cannot write {path}: no space left on the device (need up "
-                                    f"to {need / 1e6:.1f} MB, free {free / 1e6:.1f} MB); the "
-                                    "previous file, if any, is unchanged")
+    free = _free_bytes(path)
+    if free is not None and free < need:
+        raise _no_space(path, need, free)
 
 
 def _write_error(path: Path, ds: xr.Dataset, exc: BaseException) -> OSError:
     """One-line OSError for a failed write: the path, the cause, and for a full disk the free
     space there against the (uncompressed) size of the data."""
     import errno
-    import shutil
 
-    need = int(sum(v.nbytes for v in ds.variables.values()))
-    try:
-        free = shutil.disk_usage(path.parent if path.parent.exists() else Path.cwd()).free
-    except OSError:
-        free = None
-    code = getattr(exc, "errno", None)
-    full = code == errno.ENOSPC or "space" in str(exc).lower() or "errno = 28" in str(exc)
-    if full:
-        have = "unknown" if free is None else f"{free / 1e6:.1f} MB"
-        msg = (f"cannot write {path}: no space left on the device (need up to "
-               f"{need / 1e6:.1f} MB, free {have}); the previous file, if any, is unchanged")
-        return OSError(errno.ENOSPC, msg)
+    if _disk_full(exc):
+        return _no_space(path, int(sum(v.nbytes for v in ds.variables.values())),
+                         _free_bytes(path))
     why = getattr(exc, "strerror", None) or str(exc).splitlines()[0]
-    return OSError(code or errno.EIO, f"cannot write {path}: {why}; the previous file, if any, "
-                                      "is unchanged")
+    return OSError(getattr(exc, "errno", None) or errno.EIO,
+                   f"cannot write {path}: {why}; the previous file, if any, is unchanged")
 
 
 _TMP_RE = None
