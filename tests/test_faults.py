@@ -62,6 +62,7 @@ class Procs:
 
     def __init__(self, tmp: Path):
         self.tmp, self.token, self.popens = tmp, uuid.uuid4().hex, []
+        self.seen: dict[int, psutil.Process] = {}
 
     def env(self, **extra) -> dict:
         env = {k: v for k, v in os.environ.items()
@@ -86,14 +87,22 @@ class Procs:
         return Path(f"{proc.log}.out").read_text(), Path(f"{proc.log}.err").read_text()
 
     def alive(self) -> list[psutil.Process]:
-        """Every live (not zombie) process carrying this test's token."""
-        out = []
+        """Every live (not zombie) process carrying this test's token, or seen carrying it
+        before. A process in the middle of exiting has already released its memory, so its
+        environment reads empty while it is not yet a zombie: remembering the processes seen
+        keeps such a one counted until it is really gone."""
         for p in psutil.process_iter():
             try:
-                if p.status() != psutil.STATUS_ZOMBIE and \
-                        p.environ().get(TOKEN_ENV) == self.token:
-                    out.append(p)
+                if p.environ().get(TOKEN_ENV) == self.token:
+                    self.seen.setdefault(p.pid, p)
             except psutil.Error:
+                pass
+        out = []
+        for p in self.seen.values():
+            try:
+                if p.is_running() and p.status() != psutil.STATUS_ZOMBIE:
+                    out.append(p)
+            except psutil.Error:  # gone between the two calls
                 pass
         return out
 
@@ -183,6 +192,13 @@ def _granwave(root: Path, *extra: str) -> list[str]:
     return [sys.executable, "-m", "granwave_core.cli", *_compute(root, *extra)]
 
 
+def _describe(p: psutil.Process) -> str:
+    try:
+        return f"{p.pid} [{p.status()}] {' '.join(p.cmdline())[:80]}"
+    except psutil.Error as exc:
+        return f"{p.pid} ({type(exc).__name__})"
+
+
 def _ckpt_of(root: Path) -> Path:
     with datasets.registered(fb.SPEC):
         return datasets.checkpoint_path(fb.NAME, "quick", root)
@@ -207,8 +223,8 @@ def test_sigkill_of_compute_leaves_no_process(procs, dirs):
     t0 = time.monotonic()
     left = procs.wait_gone(5.0)
     assert not left, f"still running {time.monotonic() - t0:.1f} s after the kill: " + \
-        ", ".join(f"{p.pid} {' '.join(p.cmdline())[:80]}" for p in left)
-    assert not any(p.is_running() and p.status() != psutil.STATUS_ZOMBIE for p in family)
+        ", ".join(_describe(p) for p in left)
+    assert not [p for p in family if p.pid not in procs.seen], "a child never carried the token"
 
 
 # ------------------------------------------------------------------------------------------
