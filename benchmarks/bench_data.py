@@ -14,12 +14,20 @@ it); ``--profile quick`` checks the script and the quick files in a few minutes.
 Run from the repository root: ``python benchmarks/bench_data.py [--profile P] [--workers N]
 [NAME ...]``. Exit status 1 if a dataset differs from its committed file by more than
 ``--rtol`` (default 1e-10, the tolerance of ``granwave verify``), 0 otherwise.
+
+``--commit`` (thesis profile, clean git tree only) then replaces each committed file whose
+values changed within ``--rtol`` by its regenerated file (copied beside it, then renamed over
+it: a crash leaves the old file or the new one, never half of either); bit-identical files are
+left alone, so their provenance keeps the run that made them. Commit the replaced files with
+``git add data/computed/thesis`` afterwards.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shutil
+import subprocess
 import sys
 import tempfile
 import time
@@ -62,7 +70,17 @@ def main() -> int:
     ap.add_argument("--profile", default="thesis")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--rtol", type=float, default=1e-10)
+    ap.add_argument("--commit", action="store_true",
+                    help="replace committed files that changed within --rtol (clean tree only)")
     args = ap.parse_args()
+    if args.commit:
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                               cwd=ROOT, capture_output=True, text=True).stdout.strip()
+        if args.profile != "thesis" or dirty:
+            print("error: --commit needs --profile thesis and a clean git tree, found "
+                  f"profile {args.profile!r} and {len(dirty.splitlines())} changed file(s)",
+                  file=sys.stderr)
+            return 2
     names = args.names or [s.name for s in datasets.specs()]
     run = datasets.Run(workers=args.workers, progress=False)
     committed_root = datasets.data_root()
@@ -81,18 +99,28 @@ def main() -> int:
                 same, rel = None, None
             except CorruptDataError as exc:
                 same, rel = f"committed file damaged: {exc}", None
-            ok_all &= same in (None, True) or (rel is not None and rel <= args.rtol)
+            within = same in (None, True) or (rel is not None and rel <= args.rtol)
+            ok_all &= within
+            recommitted = bool(args.commit and within and same is not True)
+            if recommitted:
+                new_path = datasets.data_path(name, args.profile, tmp)
+                old_path.parent.mkdir(parents=True, exist_ok=True)
+                part = old_path.with_name(old_path.name + ".bench-part")
+                shutil.copy2(new_path, part)
+                os.replace(part, old_path)
             rows.append({"dataset": name, "seconds": round(dt, 2), "identical_to_committed": same,
-                         "max_rel_difference": rel})
+                         "max_rel_difference": rel, "recommitted": recommitted})
             print(f"{name:22s} {dt:8.1f} s   identical to committed: {same}"
-                  + ("" if rel is None or same else f" (max rel. difference {rel:.2e})"),
-                  flush=True)
+                  + ("" if rel is None or same else f" (max rel. difference {rel:.2e})")
+                  + (" -> re-committed" if recommitted else ""), flush=True)
         total = time.perf_counter() - total
+    load_end = os.getloadavg()
     print(f"{'all':22s} {total:8.1f} s   ({args.workers} workers, {os.cpu_count()} cores, "
           f"load {load[0]:.1f} at the start)")
     if args.profile == "thesis" and not args.names:
         print("wrote " + str(write_result("bench_data", {
             "profile": args.profile, "workers": args.workers, "total_seconds": round(total, 2),
+            "load_average_start": list(load), "load_average_end": list(load_end),
             "datasets": rows})))
     return 0 if ok_all else 1
 
