@@ -43,25 +43,28 @@ from granwave_core.benchmarks import write_result  # noqa: E402
 from granwave_core.store import CorruptDataError, open_checked  # noqa: E402
 
 
-def compare(old, new) -> tuple[bool, float]:
-    """(bit-identical?, max relative difference) over data variables and coordinates."""
+def compare(old, new) -> tuple[bool, float, str | None]:
+    """(bit-identical?, max relative difference, the variable where it is) over data variables
+    and coordinates, each variable's difference relative to its own largest magnitude."""
     names = set(old.data_vars) | set(old.coords)
     if names != set(new.data_vars) | set(new.coords):
-        return False, float("inf")
-    same, worst = True, 0.0
+        return False, float("inf"), None
+    same, worst, where = True, 0.0, None
     for v in sorted(names):
         a, b = old[v].values, new[v].values
         if a.shape != b.shape:
-            return False, float("inf")
+            return False, float("inf"), v
         if np.array_equal(a, b, equal_nan=a.dtype.kind in "fc"):
             continue
         same = False
         if a.dtype.kind not in "fc":
-            return False, float("inf")
+            return False, float("inf"), v
         scale = np.nanmax(np.abs(a)) if np.any(np.isfinite(a)) else 1.0
         with np.errstate(invalid="ignore"):
-            worst = max(worst, float(np.nanmax(np.abs(a - b)) / (scale or 1.0)))
-    return same, worst
+            rel = float(np.nanmax(np.abs(a - b)) / (scale or 1.0))
+        if rel > worst or where is None:
+            worst, where = max(worst, rel), v
+    return same, worst, where
 
 
 def main() -> int:
@@ -94,11 +97,11 @@ def main() -> int:
             dt = time.perf_counter() - t0
             old_path = datasets.data_path(name, args.profile, committed_root)
             try:  # legacy: files stamped before the checksum covered attributes compare too
-                same, rel = compare(open_checked(old_path, legacy=True), new)
+                same, rel, var = compare(open_checked(old_path, legacy=True), new)
             except FileNotFoundError:
-                same, rel = None, None
+                same, rel, var = None, None, None
             except CorruptDataError as exc:
-                same, rel = f"committed file damaged: {exc}", None
+                same, rel, var = f"committed file damaged: {exc}", None, None
             within = same in (None, True) or (rel is not None and rel <= args.rtol)
             ok_all &= within
             recommitted = bool(args.commit and within and same is not True)
@@ -109,9 +112,9 @@ def main() -> int:
                 shutil.copy2(new_path, part)
                 os.replace(part, old_path)
             rows.append({"dataset": name, "seconds": round(dt, 2), "identical_to_committed": same,
-                         "max_rel_difference": rel, "recommitted": recommitted})
+                         "max_rel_difference": rel, "variable": var, "recommitted": recommitted})
             print(f"{name:22s} {dt:8.1f} s   identical to committed: {same}"
-                  + ("" if rel is None or same else f" (max rel. difference {rel:.2e})")
+                  + ("" if rel is None or same else f" (max rel. difference {rel:.2e} in {var})")
                   + (" -> re-committed" if recommitted else ""), flush=True)
         total = time.perf_counter() - total
     load_end = os.getloadavg()

@@ -220,11 +220,21 @@ def target_rows(results: dict) -> list[dict]:
             current=fmt(cur) + " (as ch4_vdos)" if cur else "1024 x 8 (as ch4_vdos) not run",
             passes=bool(m["passes"]), note=""))
     data = results.get("bench_data")
+    note = ""
+    if data:
+        ds = data["datasets"]
+        same = sum(d["identical_to_committed"] is True for d in ds)
+        moved = [d for d in ds if d["identical_to_committed"] is False]
+        worst = max((d["max_rel_difference"] or 0.0 for d in moved), default=0.0)
+        note = (f"{same} of {len(ds)} bit-identical to the committed files, {len(moved)} "
+                f"differ (largest relative difference {worst:.1e}), "
+                f"{sum(bool(d.get('recommitted')) for d in ds)} re-committed")
     rows.append(dict(target="whole thesis regenerated (bench_data.py, 2 workers)",
                      goal="<= 30 min", measured=(f"{data['total_seconds'] / 60:.1f} min"
                                                  if data else "not yet measured"),
-                     current="-", passes=bool(data and data["total_seconds"] <= 1800),
-                     note=""))
+                     current="75-90 min (issue 15, from the committed files' created stamps; "
+                             "not re-run)",
+                     passes=bool(data and data["total_seconds"] <= 1800), note=note))
     return rows
 
 

@@ -100,7 +100,14 @@ def test_target_rows_pass_and_fail():
     assert ch2["passes"] and ch2["measured"].startswith("25.0 s")
     assert vd["passes"] and vd["measured"].startswith("512 x 16")
     assert vd["current"].startswith("1024 x 8: L1 0.030/0.030")
-    assert not data["passes"] and data["measured"] == "not yet measured"
+    assert not data["passes"] and data["measured"] == "not yet measured" and data["note"] == ""
+    res["bench_data"] = {"total_seconds": 1700.0, "datasets": [
+        {"identical_to_committed": True, "max_rel_difference": 0.0},
+        {"identical_to_committed": False, "max_rel_difference": 2e-14, "recommitted": True}]}
+    data = gb.target_rows(res)[-1]
+    assert data["passes"] and data["measured"] == "28.3 min"
+    assert data["note"].startswith("1 of 2 bit-identical")
+    assert "2.0e-14), 1 re-committed" in data["note"]
 
 
 def test_ch2_rows_per_case():
