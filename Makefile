@@ -80,7 +80,7 @@ $(STAMP): pyproject.toml constraints.txt
 
 test: $(STAMP) browser-deps cff-check cf-check
 	"$(VENV)/bin/ruff" check .
-	"$(PY)" -m pytest -n $(PYTEST_WORKERS) --dist load -m "not browser" $(PYTEST_ARGS)
+	"$(PY)" -m pytest -n $(PYTEST_WORKERS) --dist load -m "not browser" --durations=25 $(PYTEST_ARGS)
 	"$(PY)" -m granwave_core.cli verify
 	$(MAKE) --no-print-directory book
 	GRANWAVE_REQUIRE_BOOK=1 $(MAKE) --no-print-directory browser-check

@@ -16,6 +16,11 @@ The sqrt-free alternative (issue 15's suggestion) is measured too: the same fuse
 the square root replaced by a series update of the previous step's ``1/sqrt(delta / Delta)``
 (``series_step`` below; exact to rounding for the small per-step changes), one chain, CPU time,
 beside the production step, and its final state after ``STEPS`` steps against the production's.
+
+Lanes innermost (issue 15's other suggestion): the same step with the chains of a block of
+``L`` realizations side by side (arrays (N, L), ``lanes_step``), so that every particle's update
+is an L-wide vector operation with no dependence between lanes; 2 threads over the R chains,
+wall time, for several L, beside the production kernel run the same way.
 """
 
 from __future__ import annotations
@@ -167,6 +172,89 @@ def bench_series(m1, steps=STEPS, repeat=3):
                 contacts_needing_sqrt=int(bad), steps=steps, N=int(m1.size))
 
 
+@numba.njit(cache=False)
+def lanes_step(u, v, g, hb, kap, dlt, fs, dt, second, up):
+    """The production fused step (``_kick_drift_force``) on (N, L) arrays, lanes innermost."""
+    n, n_lanes = u.shape
+    for k in range(n_lanes):
+        up[k] = 0.0
+    for i in range(n):
+        ur, vr, gr, gn = u[i], v[i], g[i], g[i + 1]
+        hr, dr, kr, fr = hb[i], dlt[i], kap[i], fs[i]
+        for k in range(n_lanes):
+            w = hr[k] * (gr[k] - gn[k])
+            vi = (vr[k] + w) + second * w
+            ui = ur[k] + dt * vi
+            vr[k] = vi
+            ur[k] = ui
+            d = max(dr[k] - (ui - up[k]), 0.0)
+            gr[k] = kr[k] * d * math.sqrt(d) - fr[k]
+            up[k] = ui
+    for k in range(n_lanes):
+        d = max(dlt[n, k] + up[k], 0.0)
+        g[n, k] = kap[n, k] * d * math.sqrt(d) - fs[n, k]
+
+
+@numba.njit(parallel=True, cache=False)
+def _run_lanes(u, v, g, hb, kap, dlt, fs, dt, steps, up):
+    for c in numba.prange(u.shape[0]):
+        for s in range(steps):
+            lanes_step(u[c], v[c], g[c], hb[c], kap[c], dlt[c], fs[c], dt,
+                       0.0 if s == 0 else 1.0, up[c])
+
+
+@numba.njit(parallel=True, cache=False)
+def _run_rows(u, v, g, hb, kap, dlt, fs, dt, steps):
+    for r in numba.prange(u.shape[0]):
+        for s in range(steps):
+            _kick_drift_force(u[r], v[r], g[r], hb[r], kap[r], dlt[r], fs[r], dt,
+                              0.0 if s == 0 else 1.0)
+
+
+def bench_lanes(m, lanes=(4, 8, 16), steps=STEPS // 4, repeat=3):
+    """Wall rates (2 threads) of the production step, one chain per row, and of
+    ``lanes_step`` for each L in ``lanes``; final u against the production's."""
+    r_n, n = m.shape
+    kap = np.stack([hertz_stiffness(x) for x in m])
+    dlt = hertz_overlap(kap.ravel()).reshape(kap.shape)
+    fs = kap * dlt * np.sqrt(dlt)
+    hb = 0.5 * DT / m
+
+    def to_lanes(a, L):  # (R, X) -> (R / L, X, L)
+        return np.ascontiguousarray(a.reshape(r_n // L, L, -1).transpose(0, 2, 1))
+
+    def rows_run(k):
+        u, v = np.zeros((r_n, n)), initial_velocity(m)
+        _run_rows(u, v, np.zeros((r_n, n + 1)), hb, kap, dlt, fs, DT, k)
+        return u
+
+    def lanes_run(k, L):
+        u, v = to_lanes(np.zeros((r_n, n)), L), to_lanes(initial_velocity(m), L)
+        _run_lanes(u, v, np.zeros((r_n // L, n + 1, L)), to_lanes(hb, L), to_lanes(kap, L),
+                   to_lanes(dlt, L), to_lanes(fs, L), DT, k, np.zeros((r_n // L, L)))
+        return u.transpose(0, 2, 1).reshape(r_n, n)
+
+    def best_of(f):
+        f(2)
+        best, out = np.inf, None
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            out = f(steps)
+            best = min(best, time.perf_counter() - t0)
+        return r_n * n * steps / best, out
+
+    rate, ref = best_of(rows_run)
+    rows = {"production, one chain per row": dict(rate=rate, max_rel_difference_u_end=0.0)}
+    for L in lanes:
+        rate, u = best_of(lambda k, L=L: lanes_run(k, L))
+        diff = float(np.max(np.abs(u - ref)) / np.max(np.abs(ref)))
+        rows[f"lanes innermost, L = {L}"] = dict(
+            rate=rate, max_rel_difference_u_end=diff,
+            working_set_bytes=int(7 * 8 * (n + 1) * L))
+    return dict(rates_wall_threads=rows, steps=steps, R=r_n, N=n,
+                threads=numba.get_num_threads())
+
+
 def chains(r, n, seed=0):
     rng = np.random.default_rng(seed)
     return np.clip(rng.normal(1.0, XI, (r, n)), 0.2, None)
@@ -255,6 +343,7 @@ def main():
     flops = mul_add_ceiling()
     sqrt_cpu = sqrt_ceiling(1, clock=time.process_time)
     series = bench_series(m[0])
+    lanes = bench_lanes(m)
     best = max(v["rate"] for k, v in rows.items() if k.startswith("numba"))
     ratios = {k: best / v["rate"] for k, v in rows.items() if not k.startswith("numba")}
     print(f"{'method':45s} {'particle-steps/s':>18s} {'seconds':>9s}")
@@ -270,6 +359,9 @@ def main():
         print(f"one chain, {k:20s}: {r:.3e} particle-steps per CPU second")
     print(f"series vs production after {series['steps']} steps: max rel difference of u "
           f"{series['max_rel_difference_u_end']:.1e}")
+    for k, r in lanes["rates_wall_threads"].items():
+        print(f"{k:32s}: {r['rate']:.3e} particle-steps/s ({lanes['threads']} threads), "
+              f"max rel difference of u {r['max_rel_difference_u_end']:.1e}")
     print(f"sqrt per CPU-second of one core: {sqrt_cpu:.3e} -> {2 * sqrt_cpu:.3e} on 2 idle "
           f"cores, the kernel's ceiling (target {TARGET_RATE:.1e})")
     out = dict(
@@ -277,6 +369,7 @@ def main():
         record=RECORD, results=rows, speedup_vs=ratios, best_kernel_rate=best,
         sqrt_per_second={str(w): c for w, c in ceiling.items()},
         mul_add_flops_per_second_1_thread=flops, series_experiment=series,
+        lanes_experiment=lanes,
         ceilings=dict(sqrt_2_threads=2 * sqrt_cpu, sqrt_cpu_1_core=sqrt_cpu,
                       note="one square root per particle-step: the kernel cannot exceed the "
                            "sqrt throughput (2 x per CPU-second of one core: an idle 2-core "
