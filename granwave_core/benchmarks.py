@@ -263,6 +263,15 @@ def _flat_row(name: str, kernel: str, res: dict) -> dict:
             "ours_s": ours, "baseline_s": base, "ratio": ratio}
 
 
+def committed_provenance(name: str, profile: str = "thesis",
+                         data_root: str | os.PathLike | None = None) -> dict:
+    """``git_commit``, ``git_dirty`` and ``created`` of the committed file of ``name``."""
+    from granwave_core import datasets
+
+    ds = datasets.read_checked(datasets.data_path(name, profile, datasets.data_root(data_root)))
+    return {k: ds.attrs.get(k) for k in ("git_commit", "git_dirty", "created")}
+
+
 def dataset_file_times(profile: str = "thesis", data_root: str | os.PathLike | None = None,
                        max_gap_s: float = 1200.0) -> list[dict]:
     """Per-dataset compute-time estimates from the ``created`` stamps of the committed files.

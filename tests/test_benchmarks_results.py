@@ -117,3 +117,18 @@ def test_ch2_rows_per_case():
     ens, one = gb.kernel_rows("bench_ch2", {"cases": {"xi=0.5": case}})
     assert (ens["ours_s"], ens["baseline_s"], ens["ratio"]) == (20.0, 40.0, 2.0)
     assert one["baseline"] == gb.BASELINES["bench_ch2"] and one["ratio"] == 20.0
+
+
+def test_review_covers_exactly_what_the_run_left_alone():
+    """Every dataset bench_data.py left alone (above 1e-10, not re-committed) is in the review
+    file with the variables that moved, and its committed file now has clean provenance."""
+    data, review = gb.load("bench_data"), gb.load("bench_data_review")
+    if data is None:
+        pytest.skip("bench_data.json not measured")
+    left = {d["dataset"] for d in data["datasets"]
+            if d["identical_to_committed"] is False and not d.get("recommitted")}
+    assert set((review or {"reviewed": {}})["reviewed"]) == left
+    for name, entry in review["reviewed"].items():
+        assert entry["variables"] and entry["reason"]
+        attrs = gb.committed_provenance(name)
+        assert attrs["git_dirty"] == "false" and len(attrs["git_commit"]) == 40, (name, attrs)
