@@ -202,13 +202,10 @@ MISSING_REFERENCE = {
 }
 
 #: Functions the API page leaves out (``:exclude-members:``) because their docstrings are not
-#: valid reST (``|U|`` is read as a substitution): a warning, hence an error, of the -W build.
-#: The test fails once they are fixed, so that they go back on the page.
-NOT_RENDERED = {
-    "granwave_core.chain.spectral.fft2d",
-    "granwave_core.chain.spectral.temporal_fft",
-    "granwave_core.chain.spectral.participation_ratio",
-}
+#: valid reST (``|U|`` outside a literal is read as a substitution): a warning, hence an error,
+#: of the -W build. None now; an entry here must fail the test below once it is fixed, so that
+#: it goes back on the page.
+NOT_RENDERED: set[str] = set()
 
 
 def _is_function(obj) -> bool:

@@ -26,7 +26,7 @@ def participation_ratio(S) -> np.ndarray:
     N = 256), except mode j = (N + 1) / 2 when N is odd, which has ``P = (N + 1) / 2``.
 
     P is scale-invariant: each column is first scaled by the power of 2 nearest below its
-    max |s_ij| (exact in floating point, so the result is bit for bit that of the unscaled
+    ``max |s_ij|`` (exact in floating point, so the result is bit for bit that of the unscaled
     formula wherever ``s^4`` neither overflows nor underflows), which keeps amplitudes from
     1e-300 to 1e300 in range.
     """
@@ -155,7 +155,7 @@ def temporal_fft(u, dt, omega_max=None):
 
     Returns
     -------
-    omega (W,), |U| (..., W); truncated to ``omega <= omega_max`` if given.
+    omega (W,), ``|U|`` (..., W); truncated to ``omega <= omega_max`` if given.
     """
     u = V.finite_array("u", u)
     dt = V.finite_scalar("dt", dt, lo=0.0, lo_open=True)
@@ -168,7 +168,7 @@ def temporal_fft(u, dt, omega_max=None):
 
 
 def fft2d(u, dt, omega_max=None):
-    """Space-time amplitude spectrum |U(k, omega)| of u (particles, time) (Fig 2.9(b, d)).
+    """Space-time amplitude spectrum ``|U(k, omega)|`` of u (particles, time) (Fig 2.9(b, d)).
 
     ``U(k, omega) = dt sum_p sum_m u_p(t_m) exp(-i (omega t_m - k p))`` (the sign convention of
     Eq 2.19, so a wave travelling towards larger p appears at k > 0, omega > 0); particle
@@ -176,7 +176,7 @@ def fft2d(u, dt, omega_max=None):
 
     Returns
     -------
-    k (K,), omega (W,), |U| (K, W).
+    k (K,), omega (W,), ``|U|`` (K, W).
     """
     u = V.finite_array("u", u, ndim=2)
     dt = V.finite_scalar("dt", dt, lo=0.0, lo_open=True)
