@@ -16,8 +16,8 @@ Run from the repository root: ``python benchmarks/bench_data.py [--profile P] [-
 ``--rtol`` (default 1e-10, the tolerance of ``granwave verify``), 0 otherwise.
 
 ``--commit`` (thesis profile, clean git tree only) then replaces each committed file whose
-values changed within ``--rtol`` by its regenerated file (copied beside it, then renamed over
-it: a crash leaves the old file or the new one, never half of either); bit-identical files are
+values changed within ``--rtol`` by its regenerated file (``store.atomic_path``: a crash leaves
+the old file or the new one, never half of either); bit-identical files are
 left alone, so their provenance keeps the run that made them. Commit the replaced files with
 ``git add data/computed/thesis`` afterwards.
 """
@@ -40,7 +40,7 @@ sys.path.insert(0, str(ROOT))
 
 from granwave_core import datasets  # noqa: E402
 from granwave_core.benchmarks import write_result  # noqa: E402
-from granwave_core.store import CorruptDataError, open_checked  # noqa: E402
+from granwave_core.store import CorruptDataError, atomic_path, open_checked  # noqa: E402
 
 
 def compare(old, new) -> tuple[bool, float, str | None]:
@@ -106,11 +106,8 @@ def main() -> int:
             ok_all &= within
             recommitted = bool(args.commit and within and same is not True)
             if recommitted:
-                new_path = datasets.data_path(name, args.profile, tmp)
-                old_path.parent.mkdir(parents=True, exist_ok=True)
-                part = old_path.with_name(old_path.name + ".bench-part")
-                shutil.copy2(new_path, part)
-                os.replace(part, old_path)
+                with atomic_path(old_path) as part:  # the project's one atomic write
+                    shutil.copy2(datasets.data_path(name, args.profile, tmp), part)
             rows.append({"dataset": name, "seconds": round(dt, 2), "identical_to_committed": same,
                          "max_rel_difference": rel, "variable": var, "recommitted": recommitted})
             print(f"{name:22s} {dt:8.1f} s   identical to committed: {same}"

@@ -485,3 +485,24 @@ TABLES = {
     "Table 2.5": table2_5,
     "Table 2.6": table2_6,
 }
+
+
+def hertz_vs_linear_text(results, hertz: xr.Dataset) -> dict[str, str]:
+    """The numbers the Sect. 2.3 prose and erratum E17 quote (Figs 2.3, 2.4), formatted for
+    ``myst_nb.glue``: the Hertz peak's excess over the linearized one in % (claim
+    ``ch2.hertz_linear_coincide``), the log-log slopes of the difference against v0
+    (``ch2.udiff_nonlinear``), the largest energy drift of ``hertz`` (``ch2_hertz``), its v0 and
+    the v0 of a 1 % excess (the relative excess grows as v0: the absolute one as v0^2)."""
+    import json
+
+    by_id = {r.id: r for r in results}
+    excess = [100 * x for x in by_id["ch2.hertz_linear_coincide"].ours.values()]
+    slopes = list(by_id["ch2.udiff_nonlinear"].ours.values())
+    v0 = json.loads(hertz.attrs["params"])["v0"]
+    return {
+        "hz_excess": f"{min(excess):.1f} to {max(excess):.1f}",
+        "hz_slopes": f"{min(slopes):.3f} to {max(slopes):.3f}",
+        "hz_drift": f"{float(np.max(np.abs(hertz['energy_drift'].values))):.0e}",
+        "hz_v0": f"{v0:g}",
+        "hz_v0_1pct": f"{v0 / max(excess):.2f}",
+    }
