@@ -1,6 +1,6 @@
 """Chapter 4 spectral estimators: KPM vDOS vs dense eigvalsh, Chebyshev VAF vs velocity Verlet.
 
-Run as ``python benchmarks/bench_ch4_spectral.py [--sections vdos,vaf,large]``; prints tables
+Run as ``python benchmarks/bench_ch4_spectral.py [--sections vdos,vaf,large,waves]``; prints tables
 and writes ``benchmarks/results/bench_ch4_spectral.json`` (sections not run are kept from the
 previous file, each with the machine and time it was measured on). All ratios are measured in
 the same run.
@@ -15,6 +15,13 @@ the same run.
    Chebyshev expansion against velocity Verlet with dt = 0.01 and 0.005 on t in [0, 100].
 3. Cost at the thesis size N = 32768: a 4 x 4 periodic tiling of an N = 2048 packing (same
    local structure and nnz per row as a fresh N = 32768 packing; used only for timing).
+4. The ``ch4_waves`` recurrence (issue 15, whole thesis): on the thesis's own N = 32768 packing
+   and all of its standing waves (2 directions x 84 k x 3 modes; 2 modes at rho = 0), the
+   Chebyshev moments by the code before issue 15 (CSR kernel on the rows as built, projection on
+   every row; kept here as ``previous_moments``) and by :func:`chebyshev_moments` (stored
+   layout), same run, bit-identity checked. Each is timed at ``STEPS`` = 8 and 32 moments; the
+   difference gives the time per moment, the rest the set-up (the new layout's reordering and
+   copies), and both are projected onto the thesis profile's recurrence lengths (one per rho).
 """
 
 from __future__ import annotations
@@ -27,6 +34,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -34,11 +42,14 @@ from granwave_core.benchmarks import load, machine, write_result  # noqa: E402
 from granwave_core.disks.dynmat import dynamical_matrix  # noqa: E402
 from granwave_core.disks.packing import make_packing  # noqa: E402
 from granwave_core.disks.spectral import (  # noqa: E402
+    _cheb_first,
+    _cheb_step,
     mass_normalized,
     spectral_bounds,
     vdos,
 )
 from granwave_core.disks.waves import (  # noqa: E402
+    chebyshev_moments,
     fit_damped_cosine,
     mass_weight,
     mode_response,
@@ -203,9 +214,97 @@ def bench_large(pk2048):
     return out
 
 
+STEPS = (8, 32)
+
+
+@njit(cache=False)
+def _previous_project(Pm, T, out):
+    n, M, J = Pm.shape
+    for m in range(M):
+        for j in range(J):
+            out[m, j] = 0.0
+    for i in range(n):
+        for m in range(M):
+            x = T[i, m]
+            for j in range(J):
+                out[m, j] += Pm[i, m, j] * x
+
+
+def previous_moments(A, w0, P, n_moments, bounds):
+    """The moments as computed before issue 15: the CSR kernel on ``A``'s rows as built and a
+    projection over every row (the baseline of section 4; same bits, checked)."""
+    mu = np.empty((n_moments, w0.shape[1], P.shape[2]))
+    t_prev = w0.copy()
+    _previous_project(P, t_prev, mu[0])
+    t_cur = np.ascontiguousarray(_cheb_first(A, bounds, w0))
+    _previous_project(P, t_cur, mu[1])
+    for n in range(2, n_moments):
+        _cheb_step(A.indptr, A.indices, A.data, 1.0 / bounds.a, bounds.b, t_cur, t_prev)
+        t_prev, t_cur = t_cur, t_prev
+        _previous_project(P, t_cur, mu[n])
+    return mu
+
+
+def bench_waves():
+    from granwave_core.chapters.ch4 import data as D
+    from granwave_core.datasets import check_params, get_spec
+    from granwave_core.disks.waves import moments_for_time
+
+    p = check_params(get_spec("ch4_waves"), {}, "thesis")
+    t0 = time.perf_counter()
+    pk = D.packing(p, 0)
+    out = dict(N=pk.n, packing_seconds=time.perf_counter() - t0, steps=STEPS, rhos=[])
+    pk_small = make_packing(64, phi=0.9, seed=5)
+    for rho in (0.0, 1.0):
+        dms = dynamical_matrix(pk_small, rho)
+        _, _, w0, P = D.wave_cases(pk_small, dms, rho, (1, 2))
+        A = mass_normalized(dms.D, dms.mass)
+        b = spectral_bounds(A)
+        previous_moments(A, w0, P, 4, b)  # JIT warm-up of both paths
+        chebyshev_moments(A, w0, P, 4, bounds=b)
+    for rho in p["rhos"]:
+        dm = dynamical_matrix(pk, rho, prestress=p["prestress"])
+        A = dm.mass_weighted()
+        bounds = spectral_bounds(A)
+        n_mom = moments_for_time(p["t_max"], bounds)
+        row = dict(rho=rho, n_moments=n_mom, dim=A.shape[0])
+        if rho in (0.0, 1.0):  # rho = 0: translations only; every rho > 0 has this structure
+            _, cases, w0, P = D.wave_cases(pk, dm, rho, p["n_ks"])
+            row["columns"] = len(cases)
+            for key, fn in (("previous", previous_moments), ("current", chebyshev_moments)):
+                sec = []
+                for steps in STEPS:
+                    t0 = time.perf_counter()
+                    mu = (fn(A, w0, P, steps, bounds) if key == "previous"
+                          else fn(A, w0, P, steps, bounds=bounds))
+                    sec.append(time.perf_counter() - t0)
+                    if key == "previous":
+                        ref = mu
+                per = (sec[1] - sec[0]) / (STEPS[1] - STEPS[0])
+                row[key] = dict(seconds=sec, per_moment=per, setup=sec[0] - STEPS[0] * per)
+            row["identical"] = bool(np.array_equal(mu, ref))
+            del ref, mu, w0, P
+            print(f"waves rho={rho}: {len(cases)} columns; per moment previous "
+                  f"{row['previous']['per_moment']:.3f} s, current "
+                  f"{row['current']['per_moment']:.3f} s; set-up "
+                  f"{row['previous']['setup']:.1f} / {row['current']['setup']:.1f} s; "
+                  f"identical {row['identical']}", flush=True)
+        out["rhos"].append(row)
+    per = {r["rho"]: r for r in out["rhos"] if "previous" in r}
+    for key in ("previous", "current"):
+        out[f"{key}_projected_seconds"] = sum(
+            m["setup"] + r["n_moments"] * m["per_moment"]
+            for r in out["rhos"] for m in [per[0.0 if r["rho"] == 0 else 1.0][key]])
+    out["speedup"] = out["previous_projected_seconds"] / out["current_projected_seconds"]
+    print(f"ch4_waves recurrences, all rhos (one core): previous "
+          f"{out['previous_projected_seconds']:.0f} s, current "
+          f"{out['current_projected_seconds']:.0f} s ({out['speedup']:.2f}x)")
+    return out
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--sections", default="vdos,vaf,large")
+    ap.add_argument("--sections", default="vdos,vaf,large,waves")
     sections = set(ap.parse_args().sections.split(","))
     # JIT warm-up of the Chebyshev kernel on a tiny system
     pk_small = make_packing(64, phi=0.9, seed=5)
@@ -228,6 +327,8 @@ def main():
             out["vaf"] = dict(bench_vaf(pk0), machine=machine())
         if "large" in sections:
             out["large"] = dict(bench_large(pk0), machine=machine())
+    if "waves" in sections:
+        out["waves"] = dict(bench_waves(), machine=machine())
     out["machine"] = machine()
     print(f"wrote {write_result('bench_ch4_spectral', out)}")
 

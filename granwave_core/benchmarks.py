@@ -166,6 +166,16 @@ def _ch4_spectral_rows(name: str, res: dict) -> list[dict]:
         rows.append({"benchmark": name, "kernel": f"Chebyshev VAF (N = {vaf['N']})",
                      "baseline": f"Verlet, dt = {dt}", "ours_s": vaf["chebyshev_seconds"],
                      "baseline_s": run["seconds"], "ratio": run.get("cost_ratio")})
+    wv = res.get("waves")
+    if wv and "current_projected_seconds" in wv:
+        same = all(r.get("identical", True) for r in wv["rhos"])
+        rows.append({"benchmark": name,
+                     "kernel": f"ch4_waves Chebyshev moments, all {len(wv['rhos'])} rho, "
+                               f"N = {wv['N']} (one core, projected)",
+                     "baseline": "previous layout (before issue 15)"
+                                 + ("; bit-identical" if same else "; RESULTS DIFFER"),
+                     "ours_s": wv["current_projected_seconds"],
+                     "baseline_s": wv["previous_projected_seconds"], "ratio": wv["speedup"]})
     return rows
 
 

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import functools
 import importlib
 import logging
 import os
@@ -225,6 +226,10 @@ class DatasetSpec:
     check : callable, optional
         ``check(params) -> None`` raising ValueError (expected vs found) for combinations the
         single-parameter ranges cannot express (e.g. realizations a multiple of block_size).
+    block_cost : callable, optional
+        ``block_cost(params, realizations) -> float``: the relative run time of a block, when
+        blocks differ much (:func:`~granwave_core.ensemble.run_blocks` starts the longest
+        first). Changes the start order only, never a result.
     variables : dict of str -> dict
         CF metadata of every data variable and coordinate the reduction stores:
         ``{"long_name": ..., "units": ..., "symbol": ..., "reference": ...}`` (``units`` in the
@@ -249,6 +254,7 @@ class DatasetSpec:
     parameters: dict = field(default_factory=dict)
     check: Callable[[dict], None] | None = None
     variables: dict = field(default_factory=dict)
+    block_cost: Callable[[dict, range], float] | None = None
 
     def params(self, profile: str) -> dict:
         """Parameters of ``profile`` (ValueError naming the available profiles)."""
@@ -689,8 +695,9 @@ def build(spec: DatasetSpec, params: dict, run: Run | None = None) -> xr.Dataset
     if spec.block is None:
         ds = spec.reduce(params, None)
     else:
+        cost = None if spec.block_cost is None else functools.partial(spec.block_cost, params)
         res = run_blocks(spec.block, spec.n_units(params), block_size=spec.n_per_block(params),
-                         run=run, desc=spec.name, **spec.block_kwargs(params))
+                         run=run, desc=spec.name, cost=cost, **spec.block_kwargs(params))
         ds = spec.reduce(params, res)
     if not isinstance(ds, xr.Dataset):
         raise ValueError(f"reduce of {spec.name!r} must return an xarray.Dataset, "

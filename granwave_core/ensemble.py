@@ -761,6 +761,7 @@ class Run:
 
 def run_blocks(func: Callable[..., Mapping], n_realizations: int, *, block_size: int = 50,
                run: Run | None = None, desc: str | None = None,
+               cost: Callable[[range], float] | None = None,
                **kwargs) -> dict[str, np.ndarray]:
     """Compute an ensemble in fixed blocks of realizations and concatenate the results.
 
@@ -784,6 +785,11 @@ def run_blocks(func: Callable[..., Mapping], n_realizations: int, *, block_size:
         dataset is written). Results do not depend on the workers or the scheduler.
     desc : str, optional
         Label of the progress bar.
+    cost : callable, optional
+        ``cost(realizations) -> float``, the relative run time of a block: blocks are started
+        in order of decreasing cost (longest first, ties in block order), so that unequal
+        blocks finish together on a few workers. Only the start order changes, never a
+        result.
     **kwargs
         Passed to every call of ``func``.
 
@@ -825,6 +831,11 @@ def run_blocks(func: Callable[..., Mapping], n_realizations: int, *, block_size:
             log.info("%s: resuming, %d of %d blocks loaded from %s",
                      desc or _func_name(func), n_loaded, len(blocks), ckpt)
     todo = [(i, blk) for i, blk in enumerate(blocks) if results[i] is None]
+    if cost is not None:
+        costs = [float(cost(blk)) for _, blk in todo]
+        if not all(np.isfinite(c) for c in costs):
+            raise ValueError(f"cost must return finite numbers, got {costs}")
+        todo = [todo[k] for k in sorted(range(len(todo)), key=lambda k: -costs[k])]
 
     from tqdm import tqdm  # plain text bar on stderr (also in notebooks: no widgets needed)
 

@@ -169,3 +169,36 @@ def naive_mode_energies(D, mass, dof):
         K[q] = 0.5 * (kx / (2 * n) + ky / (2 * n))
         Q[q] = th / (2 * n)
     return np.sqrt(np.maximum(lam, 0.0)), K, Q
+
+
+def plain_chebyshev_moments(A, w0, P, n_moments, bounds):
+    """The moments ``mu[n, m, j] = P[:, m, j]^T T_n((A - b) / a) w0[:, m]`` by the plain blocked
+    recurrence, in the summation order the production kernel promises: each row of
+    ``2 (A - b) T_n / a - T_{n-1}`` starts from ``-b T_n[i]`` and adds ``A[i, j] T_n[j]`` over
+    the row's stored entries in order; every projection sums over all rows in order. Vectorised
+    over columns only (elementwise, so the same rounding as a scalar loop)."""
+    W = np.asarray(w0, dtype=float)
+    W = W[:, None] if W.ndim == 1 else W
+    Pm = np.asarray(P, dtype=float)
+    Pm = Pm[:, None, :] if Pm.ndim == 2 else Pm
+    n = W.shape[0]
+
+    def project(T):
+        out = np.zeros((W.shape[1], Pm.shape[2]))
+        for i in range(n):
+            out = out + Pm[i] * T[i][:, None]
+        return out
+
+    two_inv_a = 2.0 * (1.0 / bounds.a)  # as the kernel: 2 * inv_a
+    t_prev, t_cur = W.copy(), (A @ W - bounds.b * W) / bounds.a
+    mu = [project(t_prev), project(t_cur)]
+    for _ in range(2, n_moments):
+        new = np.empty_like(t_cur)
+        for i in range(n):
+            acc = -bounds.b * t_cur[i]
+            for jj in range(A.indptr[i], A.indptr[i + 1]):
+                acc = acc + A.data[jj] * t_cur[A.indices[jj]]
+            new[i] = two_inv_a * acc - t_prev[i]
+        t_prev, t_cur = t_cur, new
+        mu.append(project(t_cur))
+    return np.array(mu)

@@ -77,6 +77,14 @@ def test_ch4_spectral_rows():
     kpm, vaf = gb.kernel_rows("bench_ch4_spectral", res)
     assert (kpm["ours_s"], kpm["baseline_s"], kpm["ratio"]) == (0.5, 10.0, 20.0)
     assert vaf["baseline"] == "Verlet, dt = 0.01" and vaf["ratio"] == 3.0
+    res["waves"] = {"N": 32768, "rhos": [{"rho": 0.0, "identical": True}, {"rho": 1.0}],
+                    "previous_projected_seconds": 100.0, "current_projected_seconds": 60.0,
+                    "speedup": 100.0 / 60.0}
+    *_, waves = gb.kernel_rows("bench_ch4_spectral", res)
+    assert (waves["ours_s"], waves["baseline_s"]) == (60.0, 100.0)
+    assert waves["baseline"].endswith("bit-identical") and "all 2 rho" in waves["kernel"]
+    res["waves"]["rhos"][1]["identical"] = False
+    assert "DIFFER" in gb.kernel_rows("bench_ch4_spectral", res)[-1]["baseline"]
 
 
 def test_target_rows_pass_and_fail():

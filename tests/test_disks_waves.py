@@ -174,6 +174,52 @@ def test_chebyshev_moments_match_dense_recurrence():
     np.testing.assert_allclose(mu[:, 0, :], np.array(ref), rtol=1e-10, atol=1e-10)
 
 
+def _structured_obs(n, m, seed):
+    """Observation vectors living on one DOF kind each (x, y or theta rows), as Table 4.1's, plus
+    a dense column and an all-zero one: several column groups of :func:`chebyshev_moments`."""
+    rng = np.random.default_rng(seed)
+    P = np.zeros((n, m, 2))
+    for c in range(m - 2):
+        P[c % 3::3, c] = rng.standard_normal((len(range(c % 3, n, 3)), 2))
+    P[:, m - 2] = rng.standard_normal((n, 2))
+    return rng.standard_normal((n, m)), P
+
+
+@pytest.mark.parametrize("system", ["random", "lattice", "packing", "packing_rho0"])
+def test_chebyshev_moments_bit_identical_to_plain_recurrence(system):
+    """The stored layout (reverse Cuthill-McKee rows, 3 x 3 block kernel, column groups projected
+    on their non-zero rows) reorders memory, not arithmetic: bit-identical to the naive twin."""
+    from granwave_core.disks import waves
+    from granwave_core.disks.spectral import _cheb_step, _cheb_step_blocks3
+    from tests.naive_disks import plain_chebyshev_moments
+
+    if system == "random":
+        A, kernel = random_psd(90, 11), _cheb_step
+    elif system == "lattice":
+        D, mass, *_ = square_lattice(6)
+        A, kernel = mass_normalized(D, mass), _cheb_step  # x, y, theta blocks are not full
+    else:
+        from granwave_core.disks.dynmat import dynamical_matrix
+        from granwave_core.disks.packing import make_packing
+
+        dm = dynamical_matrix(make_packing(48, phi=0.9, seed=3), 0.0 if system == "packing_rho0"
+                              else 0.7)
+        A = mass_normalized(dm.D, dm.mass)
+        kernel = _cheb_step if system == "packing_rho0" else _cheb_step_blocks3
+    assert waves._stored_layout(A)[1] is kernel  # the path this case is meant to exercise
+    w0, P = _structured_obs(A.shape[0], 8, 12)
+    b = spectral_bounds(A)
+    mu = chebyshev_moments(A, w0, P, 9, bounds=b)
+    ref = plain_chebyshev_moments(A, w0, P, 9, b)
+    assert np.array_equal(mu, ref)
+    assert np.abs(ref).max() > 0 and np.all(ref[:, 7] == 0)  # the all-zero column stays zero
+    # the twin can tell: one rounding-level change to A is visible in the bits
+    A2 = A.copy()
+    A2.data[0] = np.nextafter(A2.data[0], np.inf)
+    A2.data[A2.indices.size - 1] = np.nextafter(A2.data[-1], np.inf)
+    assert not np.array_equal(chebyshev_moments(A2, w0, P, 9, bounds=b), mu)
+
+
 def test_vaf_chebyshev_matches_dense_and_is_converged():
     A = random_psd(300, 3)
     rng = np.random.default_rng(4)

@@ -100,6 +100,25 @@ def test_workers_and_restarts_are_bit_identical(tmp_path):
     assert serial["sum"].sum(axis=0).tobytes() == parallel["sum"].sum(axis=0).tobytes()
 
 
+def test_block_cost_orders_starts_not_results(tmp_path):
+    """``cost`` starts the longest blocks first; the results are those of block order, bit for
+    bit, serially and with workers (the marker files record the start order)."""
+    kw = dict(block_size=3, seed=11, n=5, blas=True)
+    plain = run_blocks(toy.toy_block, 10, run=QUIET, **kw)
+    cost = lambda blk: blk.start % 5  # noqa: E731  blocks start at 0, 3, 6, 9: costs 0, 3, 1, 4
+    marks = tmp_path / "serial"
+    marks.mkdir()
+    ordered = run_blocks(toy.toy_block, 10, run=QUIET, cost=cost, marker_dir=str(marks), **kw)
+    _same(plain, ordered)
+    started = [int(f.name.split("-")[1]) for f in sorted(marks.iterdir(),
+                                                          key=lambda f: f.stat().st_mtime_ns)]
+    assert started == [9, 3, 6, 0]
+    _same(plain, run_blocks(toy.toy_block, 10, run=Run(workers=2, progress=False), cost=cost,
+                            **kw))
+    with pytest.raises(ValueError, match="finite"):
+        run_blocks(toy.toy_block, 10, run=QUIET, cost=lambda blk: float("nan"), **kw)
+
+
 def test_keyboard_interrupt_keeps_finished_blocks_and_resumes(tmp_path):
     ref = run_blocks(toy.toy_block, 11, block_size=2, run=QUIET, seed=3, n=5)
     marks, ck = tmp_path / "marks", tmp_path / "ck"

@@ -286,6 +286,43 @@ def _cheb_step(indptr, indices, data, inv_a, b, X, Y):
             Y[i, c] = two_inv_a * acc[c] - Y[i, c]
 
 
+@njit
+def _cheb_step_blocks3(bindptr, bindices, bdata, inv_a, b, X, Y):
+    """:func:`_cheb_step` for a matrix of full 3 x 3 blocks (x, y, theta of a disk): block row
+    P is rows 3P..3P+2, ``bdata[jj]`` the block at block column ``bindices[jj]``.
+
+    Each row adds the same products in the same order as :func:`_cheb_step` on the CSR matrix
+    whose rows list their blocks in this order, column by column (bit-identical); a row of
+    ``X`` is read once per block instead of once per entry.
+    """
+    n, m = X.shape
+    acc0 = np.empty(m)
+    acc1 = np.empty(m)
+    acc2 = np.empty(m)
+    two_inv_a = 2.0 * inv_a
+    for P in range(n // 3):
+        r = 3 * P
+        for c in range(m):
+            acc0[c] = -b * X[r, c]
+            acc1[c] = -b * X[r + 1, c]
+            acc2[c] = -b * X[r + 2, c]
+        for jj in range(bindptr[P], bindptr[P + 1]):
+            q = 3 * bindices[jj]
+            for k in range(3):
+                v0 = bdata[jj, 0, k]
+                v1 = bdata[jj, 1, k]
+                v2 = bdata[jj, 2, k]
+                for c in range(m):
+                    x = X[q + k, c]
+                    acc0[c] += v0 * x
+                    acc1[c] += v1 * x
+                    acc2[c] += v2 * x
+        for c in range(m):
+            Y[r, c] = two_inv_a * acc0[c] - Y[r, c]
+            Y[r + 1, c] = two_inv_a * acc1[c] - Y[r + 1, c]
+            Y[r + 2, c] = two_inv_a * acc2[c] - Y[r + 2, c]
+
+
 def _cheb_first(A, bounds, X):
     """``T_1 X = (A X - b X) / a``."""
     return (A @ X - bounds.b * X) / bounds.a

@@ -52,6 +52,7 @@ from granwave_core._numba import njit
 from granwave_core.disks.spectral import (
     _cheb_first,
     _cheb_step,
+    _cheb_step_blocks3,
     _check_bounds,
     _check_matrix,
     _check_moments,
@@ -267,32 +268,131 @@ def chebyshev_moments(A, w0, P, n_moments, *, bounds):
 
 
 def _moments(A, W, Pm, N, bounds):
+    """The moments of :func:`chebyshev_moments`, bit-identical to the plain blocked recurrence
+    ``T_{n+1} = 2 (A - b) T_n / a - T_{n-1}`` (:func:`~granwave_core.disks.spectral._cheb_step`
+    on ``A`` as given) with ``mu[n] = P^T T_n`` summed over all rows in order.
+
+    Three reorganisations change where numbers sit in memory, not one floating-point operation
+    (every row of ``T_{n+1}`` adds the same products in the same order; row results do not
+    depend on the order rows are processed in):
+
+    * rows are stored in reverse Cuthill-McKee order (:func:`_stored_layout`), so the rows of
+      ``T_n`` that a row's neighbours need are close in memory;
+    * a matrix of full 3 x 3 blocks (a packing's x, y, theta) runs the block kernel
+      :func:`~granwave_core.disks.spectral._cheb_step_blocks3`;
+    * columns whose observation vectors have the same non-zero rows are run together
+      (:func:`_column_groups`) and projected on those rows only, in increasing original row
+      order: a skipped term is an exact zero times a finite number, and adding it would not
+      change the sum. The Table 4.1 observation vectors live on one DOF kind each (x, y or
+      theta), so the projection reads a third of ``P``.
+
+    Measured on the thesis's N = 32768 packing by ``benchmarks/bench_ch4_spectral.py``.
+    """
     mu = np.empty((N, W.shape[1], Pm.shape[2]))
-    t_prev = W.copy()
-    _project(Pm, t_prev, mu[0])
-    t_cur = np.ascontiguousarray(_cheb_first(A, bounds, W))
-    _project(Pm, t_cur, mu[1])
+    order, kernel, arrays = _stored_layout(A)
+    inv = np.empty_like(order)
+    inv[order] = np.arange(order.size)
+    first = _cheb_first(A, bounds, W)
     inv_a, b = 1.0 / bounds.a, bounds.b
-    for n in range(2, N):
-        _cheb_step(A.indptr, A.indices, A.data, inv_a, b, t_cur, t_prev)
-        t_prev, t_cur = t_cur, t_prev
-        _project(Pm, t_cur, mu[n])
+    for cols, rows in _column_groups(Pm):
+        mu_g = np.zeros((N, cols.size, Pm.shape[2]))
+        if rows.size:
+            Pc = Pm[np.ix_(rows, cols)]
+            pos = inv[rows]
+            t_prev = np.ascontiguousarray(W[np.ix_(order, cols)])
+            t_cur = np.ascontiguousarray(first[np.ix_(order, cols)])
+            _project_rows(Pc, t_prev, pos, mu_g[0])
+            _project_rows(Pc, t_cur, pos, mu_g[1])
+            for n in range(2, N):
+                kernel(*arrays, inv_a, b, t_cur, t_prev)
+                t_prev, t_cur = t_cur, t_prev
+                _project_rows(Pc, t_cur, pos, mu_g[n])
+        mu[:, cols] = mu_g
     return mu
 
 
+def _full_blocks3(A):
+    """``(indptr, indices, data)`` of ``A`` as full 3 x 3 blocks whose rows list their entries
+    block by block (the three columns of a block in order), or None if ``A`` is not such a
+    matrix. ``data[jj, a, k]`` is the entry of row 3P + a, column 3 indices[jj] + k."""
+    n = A.shape[0]
+    lens = np.diff(A.indptr).astype(np.int64)
+    if n % 3 or np.any(lens % 3):
+        return None
+    L = lens.reshape(-1, 3)
+    if np.any(L != L[:, :1]):
+        return None
+    blen = L[:, 0] // 3  # blocks per block row
+    indptr = np.zeros(n // 3 + 1, dtype=np.int64)
+    np.cumsum(blen, out=indptr[1:])
+    within = 3 * (np.arange(indptr[-1]) - np.repeat(indptr[:-1], blen))
+    starts = [np.repeat(A.indptr[a:-1:3].astype(np.int64), blen) + within for a in range(3)]
+    cols = [A.indices[s[:, None] + np.arange(3)] for s in starts]  # (blocks, 3) per block row
+    c0 = cols[0]
+    if not (np.all(c0 % 3 == np.arange(3)) and np.all(c0 == c0[:, :1] + np.arange(3))
+            and all(np.array_equal(c, c0) for c in cols[1:])):
+        return None
+    data = np.stack([A.data[s[:, None] + np.arange(3)] for s in starts], axis=1)
+    return indptr, (c0[:, 0] // 3).astype(np.int64), data
+
+
+def _stored_layout(A):
+    """``(order, kernel, arrays)``: stored row r is row ``order[r]`` of ``A``; ``kernel(*arrays,
+    inv_a, b, X, Y)`` is the Chebyshev step on stored rows. Block rows (3 x 3 blocks, else
+    single rows) in reverse Cuthill-McKee order of their graph, each keeping its entries in
+    their original sequence."""
+    from scipy.sparse import csr_matrix
+    from scipy.sparse.csgraph import reverse_cuthill_mckee
+
+    blocks = _full_blocks3(A)
+    if blocks is None:
+        bs, (indptr, indices, data) = 1, (A.indptr.astype(np.int64), A.indices, A.data)
+    else:
+        bs, (indptr, indices, data) = 3, blocks
+    nb = indptr.size - 1
+    graph = csr_matrix((np.ones(indices.size), indices, indptr), shape=(nb, nb))
+    border = reverse_cuthill_mckee(graph, symmetric_mode=False).astype(np.int64)
+    binv = np.empty_like(border)
+    binv[border] = np.arange(nb)
+    lens = np.diff(indptr)[border]
+    ptr = np.zeros(nb + 1, dtype=np.int64)
+    np.cumsum(lens, out=ptr[1:])
+    src = np.repeat(indptr[border] - ptr[:-1], lens) + np.arange(ptr[-1])
+    idx = binv[indices[src]].astype(A.indices.dtype)
+    if bs == 1:
+        return border, _cheb_step, (ptr.astype(A.indptr.dtype), idx, data[src])
+    order = (3 * border[:, None] + np.arange(3)).ravel()
+    return order, _cheb_step_blocks3, (ptr, idx, np.ascontiguousarray(data[src]))
+
+
+def _column_groups(Pm):
+    """``[(cols, rows), ...]``: the columns m of ``Pm[i, m, j]`` grouped by the set of rows i
+    where ``Pm[i, m, :]`` is non-zero (``rows`` increasing), groups in order of first column."""
+    nz = Pm[:, :, 0] != 0
+    for j in range(1, Pm.shape[2]):
+        nz |= Pm[:, :, j] != 0
+    keys = np.packbits(nz, axis=0).T
+    _, first, label = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    label = np.asarray(label).ravel()
+    return [(np.flatnonzero(label == g), np.flatnonzero(nz[:, m]))
+            for g, m in sorted(enumerate(first), key=lambda gm: gm[1])]
+
+
 @njit
-def _project(Pm, T, out):
-    """In place ``out[m, j] = sum_i Pm[i, m, j] T[i, m]`` (the ``mu[n]`` of
-    :func:`chebyshev_moments`), summed over rows i in order (deterministic)."""
-    n, M, J = Pm.shape
+def _project_rows(Pc, T, pos, out):
+    """In place ``out[m, j] = sum_i' Pc[i', m, j] T[pos[i'], m]`` (the ``mu[n]`` of
+    :func:`chebyshev_moments` on the rows ``pos`` of the stored ``T``), summed over i' in order
+    (deterministic)."""
+    n, M, J = Pc.shape
     for m in range(M):
         for j in range(J):
             out[m, j] = 0.0
     for i in range(n):
+        k = pos[i]
         for m in range(M):
-            x = T[i, m]
+            x = T[k, m]
             for j in range(J):
-                out[m, j] += Pm[i, m, j] * x
+                out[m, j] += Pc[i, m, j] * x
 
 
 _COS_CACHE: dict = {}

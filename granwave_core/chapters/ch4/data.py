@@ -236,6 +236,19 @@ def _fit(t, C, S, omega):
         return (np.nan,) * 6
 
 
+def wave_cases(pk, dm, rho, n_ks):
+    """``(modes, cases, w0, P)`` of one rho: the modes (no RT at rho = 0: it needs k_t > 0), the
+    ``(mode, n_k, direction)`` cases of Table 4.1 and their mass-weighted initial and
+    observation vectors (columns in the order of ``cases``)."""
+    modes = [m for m in W.MODES if rho > 0 or m != "RT"]
+    cases = [(m, kk, d) for m in modes for kk in n_ks for d in W.DIRECTIONS]
+    sw = [W.standing_wave(pk.pos, pk.diam, pk.box, m, d, kk, keep=dm.keep)
+          for m, kk, d in cases]
+    w0, P = W.mass_weight(np.stack([s.v0 for s in sw], 1), np.stack([s.obs for s in sw], 1),
+                          dm.mass)
+    return modes, cases, w0, P
+
+
 def _waves_block(realizations, *, seed, n, phi, ratio, tol, rhos, n_ks, t_max, dt_out,
                  omega_grid, prestress):
     """Realization r is the rho case ``rhos[r]`` of the one packing (configuration 0)."""
@@ -256,12 +269,7 @@ def _waves_block(realizations, *, seed, n, phi, ratio, tol, rhos, n_ks, t_max, d
         bounds = spectral_bounds(A)
         N = W.moments_for_time(t_max, bounds)
         n_mom[a] = N
-        modes = [m for m in W.MODES if rho > 0 or m != "RT"]  # RT needs k_t > 0
-        cases = [(m, kk, d) for m in modes for kk in n_ks for d in W.DIRECTIONS]
-        sw = [W.standing_wave(pk.pos, pk.diam, pk.box, m, d, kk, keep=dm.keep)
-              for m, kk, d in cases]
-        w0, P = W.mass_weight(np.stack([s.v0 for s in sw], 1), np.stack([s.obs for s in sw], 1),
-                              dm.mass)
+        modes, cases, w0, P = wave_cases(pk, dm, rho, n_ks)
         mu = W.chebyshev_moments(A, w0, P, N, bounds=bounds)
         for mi, m in enumerate(W.MODES):
             if m not in modes:
@@ -287,6 +295,13 @@ def _waves_arguments(p):
 
 def _n_rhos(p) -> int:
     return len(p["rhos"])
+
+
+def _waves_cost(p, realizations) -> float:
+    """Relative run time of rho cases (started longest first): the Chebyshev recurrence is
+    longer the higher the rotational band, i.e. the larger rho (290 to 728 moments from rho = 0
+    to 2 on the thesis packing), and rho = 0 has no rotational DOFs at all."""
+    return float(sum(p["rhos"][r] for r in realizations))
 
 
 def _waves_fingerprint(p, realizations):
@@ -676,7 +691,7 @@ SPECS = [
             thesis=dict(n=32768, rhos=list(RHOS), n_ks=list(N_KS), t_max=200.0),
             dt_out=0.1, omega_grid=[0.0, 8.0, 0.02], **COMMON),
         block=_waves_block, arguments=_waves_arguments, count=_n_rhos, block_size=1,
-        reduce=_waves_reduce, fingerprint=_waves_fingerprint,
+        block_cost=_waves_cost, reduce=_waves_reduce, fingerprint=_waves_fingerprint,
         figures=("Fig 4.2", "Fig 4.3", "Fig 4.4", "Fig 4.5", "Fig 4.7", "Table 4.1"),
         variables=_WAVES_VARIABLES, parameters=_WAVES_PARAMETERS, check=_check_waves,
     ),
