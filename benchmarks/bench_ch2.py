@@ -97,8 +97,16 @@ def _block(args):
     return acc
 
 
+def _warm_worker():
+    """Pool initializer: every worker loads the numba caches and BLAS of every implementation
+    before any timed block (a map of warm-up tasks may hand them all to one worker)."""
+    for xi in XIS:
+        for name in ("ours", "previous"):
+            IMPLEMENTATIONS[name](masses(xi, 0))
+
+
 def ensemble_wall(pool, name, xi, n, block=100):
-    pool.map(_block, [(name, xi, 0, 2)] * 2)  # warm up both workers
+    pool.map(_block, [(name, xi, 0, 2)] * 2)  # warm caches (each worker warmed at start too)
     t0 = time.perf_counter()
     parts = pool.map(_block, [(name, xi, lo, min(lo + block, n)) for lo in range(0, n, block)])
     return time.perf_counter() - t0, sum(parts) / n
@@ -111,7 +119,7 @@ def main():
            "particle", "cases": {}}
     print(f"{'xi':>5} {'implementation':>14} {'CPU ms/realization':>19}")
     ctx = mp.get_context("spawn")
-    with ctx.Pool(TARGET["workers"]) as pool:
+    with ctx.Pool(TARGET["workers"], initializer=_warm_worker) as pool:
         for xi in XIS:
             case = {}
             diff = 0.0

@@ -77,8 +77,11 @@ def test_residual_dataset_and_fingerprint():
 
 def test_centre_ordered_is_symmetric():
     p = dict(seed=1, n=65, v0=0.01, xi=[0.0, 0.3], t_max=30.0, n_t=64, snap_times=[20.0],
-             stiffness="hertz", realizations=2, block_size=1)
+             stiffness="hertz", realizations=2, block_size=1, method="chebyshev")
     ds = build("ch3_centre", p)
+    modes = build("ch3_centre", dict(p, method="modes"))  # the eigenmode sum: same energies
+    np.testing.assert_allclose(ds["te_mean"].values, modes["te_mean"].values, rtol=0,
+                               atol=1e-12 * float(np.abs(modes["te_mean"]).max()))
     assert A.asymmetry(ds["te_mean"].sel(xi=0.0).values[0], 33) < 1e-8
     assert A.asymmetry(ds["te_mean"].sel(xi=0.3).values[0], 33) > 1e-3
 
@@ -204,7 +207,7 @@ def test_centre_claim_is_not_decisive_by_construction():
     from granwave_core.chapters.ch3 import claims as K
 
     p = dict(seed=1, n=65, v0=0.01, xi=[0.1, 0.35], t_max=30.0, n_t=64, snap_times=[20.0],
-             stiffness="hertz", realizations=2, block_size=1)
+             stiffness="hertz", realizations=2, block_size=1, method="chebyshev")
     cen = build("ch3_centre", p)
     cen = cen.assign_coords(snap=[750.0])
     r = K._centre(K.thesis_scalars(), cen)

@@ -253,6 +253,43 @@ def test_impulse_vs_naive_full_synthesis():
     assert ds.attrs["source"] == 3 and ds.attrs["coefficients"] == "exact"
 
 
+def test_chebyshev_fields_vs_image_sum_with_reflections():
+    """method="chebyshev" (no eigen-decomposition) against the exact image sum of the ordered
+    chain, through two far-wall reflections, source at the end and in the middle."""
+    n, v0 = 256, 0.05
+    t = np.array([0.0, 1.0, 100.0, 450.0, 800.0])
+    u, v = impulse_fields(np.ones(n), v0, t, particles=[1, 100, 256], method="chebyshev")
+    ue, ve = finite_chain_images([1, 100, 256], t, v0, n)
+    np.testing.assert_allclose(u, ue, atol=1e-13)
+    np.testing.assert_allclose(v, ve, atol=1e-13)
+    assert np.all(u[:, 0] == 0) and v[0, 0] == pytest.approx(v0, abs=1e-15)
+
+
+@pytest.mark.parametrize("coefficients", ["exact", "thesis"])
+def test_chebyshev_fields_match_modes_disordered(coefficients):
+    """A disordered Hertz chain (light masses: a wide spectrum, a long series) at the Fig 3.8
+    kind of times: the Chebyshev expansion agrees with the eigenmode sum. Measured here: v to
+    2e-13 of its peak, u to 1.3e-11 (shifting D by half its spectral width costs the slowest
+    modes relative accuracy; at N = 2049, t = 750 against a float128 recurrence: u off by 2e-12
+    absolute, 3e-10 of its peak, where the eigenmode sum is at 5e-14); asserted 1e-11, 1e-9."""
+    b = sample_masses(301, 0.35, rng=4)
+    t = np.array([0.0, 37.5, 250.0, 400.0])
+    kw = dict(source=151, stiffness="hertz", coefficients=coefficients)
+    u1, v1 = impulse_fields(b, 0.01, t, **kw)
+    u2, v2 = impulse_fields(b, 0.01, t, method="chebyshev", **kw)
+    assert np.abs(u2 - u1).max() < 1e-9 * np.abs(u1).max()
+    assert np.abs(v2 - v1).max() < 1e-11 * np.abs(v1).max()
+    # a subset of particles, one time, no velocity
+    u3, v3 = impulse_fields(b, 0.01, 250.0, particles=[1, 151, 300], velocity=False,
+                            method="chebyshev", **kw)
+    assert v3 is None and u3.shape == (3, 1)
+    # (a shorter series: t_max is 250 here, not 400)
+    np.testing.assert_allclose(u3[:, 0], u2[[0, 150, 299], 2], rtol=0,
+                               atol=1e-9 * np.abs(u1).max())
+    with pytest.raises(ValueError, match="method"):
+        impulse_fields(b, 0.01, t, method="lanczos")
+
+
 def energies(b, u, v, stiffness="unit"):
     K = stiffness_matrix(b, stiffness)
     ke = 0.5 * np.sum(b[:, None] * v**2, axis=0)

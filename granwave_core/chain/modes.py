@@ -79,14 +79,19 @@ def eigenmodes(masses, stiffness="unit", *, max_bytes=MAX_BYTES):
     return np.sqrt(lam), _fix_signs(Y)
 
 
+def _tridiagonal(b, stiffness):
+    """Diagonal, off-diagonal of ``D = M^-1/2 (-K) M^-1/2`` (Eq 2.20 in symmetric form) and
+    ``rs = M^-1/2``."""
+    k = spring_constants(b, stiffness)
+    rs = 1.0 / np.sqrt(b)
+    return (k[:-1] + k[1:]) * rs * rs, -k[1:-1] * rs[:-1] * rs[1:], rs
+
+
 def _tridiagonal_eigen(b, stiffness):
     """Eigenvalues ``lambda = omega^2`` and orthonormal eigenvectors Y of
     ``D = M^-1/2 (-K) M^-1/2`` (Eq 2.20 in symmetric form), and ``rs = M^-1/2`` (``S = rs Y``,
     columns not sign-fixed)."""
-    k = spring_constants(b, stiffness)
-    rs = 1.0 / np.sqrt(b)
-    diag = (k[:-1] + k[1:]) * rs * rs
-    off = -k[1:-1] * rs[:-1] * rs[1:]
+    diag, off, rs = _tridiagonal(b, stiffness)
     if b.size == 1:
         lam, Y = diag.copy(), np.ones((1, 1))
     else:
@@ -271,6 +276,13 @@ def synthesize(omega, S, z0, w0, t, particles=None, *, velocity=True):
     t : (T,) strictly increasing times.
     particles : 1-based particle numbers (default all 1..N).
     velocity : also return v (else v is None).
+    method : "modes" (default) or "chebyshev". "modes" sums the eigenmodes (Eq 2.31) of the
+        eigen-decomposition; "chebyshev" evaluates the same solution without one,
+        ``u = M^-1/2 sin(sqrt(D) t) D^-1/2 w``, ``v = M^-1/2 cos(sqrt(D) t) w`` with
+        ``w = M^1/2 v(0)`` (so ``c_j`` as above), by Chebyshev expansions in the tridiagonal
+        ``D`` (:func:`_chebyshev_fields`): cost ``O(N t omega_max)`` per output time instead of
+        the eigen-solve's ``O(N^2)`` and more, for a few output times of a long chain (the
+        snapshots of Fig 3.8). Agrees with "modes" to rounding (tests); ``modes`` is unused.
 
     Returns
     -------
@@ -302,7 +314,7 @@ def _particle_numbers(particles, n):
 
 
 def impulse_fields(masses, v0, t, *, source=1, particles=None, stiffness="unit", modes=None,
-                   coefficients="exact", velocity=True):
+                   coefficients="exact", velocity=True, method="modes"):
     """Displacement and velocity after an impulse v0 on particle ``source`` (Eq 2.31): the one
     implementation of the impulse solution (Eqs 2.28-2.31, 3.19-3.22), as plain arrays.
 
@@ -324,6 +336,13 @@ def impulse_fields(masses, v0, t, *, source=1, particles=None, stiffness="unit",
     modes : (omega, S), optional: the chain's ``eigenmodes(masses, stiffness)`` if already known.
     coefficients : "exact" or "thesis".
     velocity : also return v (else v is None).
+    method : "modes" (default) or "chebyshev". "modes" sums the eigenmodes (Eq 2.31) of the
+        eigen-decomposition; "chebyshev" evaluates the same solution without one,
+        ``u = M^-1/2 sin(sqrt(D) t) D^-1/2 w``, ``v = M^-1/2 cos(sqrt(D) t) w`` with
+        ``w = M^1/2 v(0)`` (so ``c_j`` as above), by Chebyshev expansions in the tridiagonal
+        ``D`` (:func:`_chebyshev_fields`): cost ``O(N t omega_max)`` per output time instead of
+        the eigen-solve's ``O(N^2)`` and more, for a few output times of a long chain (the
+        snapshots of Fig 3.8). Agrees with "modes" to rounding (tests); ``modes`` is unused.
 
     Returns
     -------
@@ -338,7 +357,12 @@ def impulse_fields(masses, v0, t, *, source=1, particles=None, stiffness="unit",
     n = b.size
     src = _single_source(source, n)
     V.choice("coefficients", coefficients, ("exact", "thesis"))
+    V.choice("method", method, ("modes", "chebyshev"))
     pnum = _particle_numbers(particles, n)
+    if method == "chebyshev":
+        w = np.zeros(n)  # M^1/2 v(0): Y-space coefficient s_src * (b v0 or v0) / rs_src
+        w[src] = np.sqrt(b[src]) * v0 if coefficients == "exact" else v0 / np.sqrt(b[src])
+        return _chebyshev_fields(b, stiffness, w, t_arr, pnum - 1, velocity)
     if modes is not None:
         omega, S = modes
         s_src, s_rows = S[src], S[pnum - 1]
@@ -353,6 +377,72 @@ def impulse_fields(masses, v0, t, *, source=1, particles=None, stiffness="unit",
                            np.array([t_arr[0], t_arr[0] + 1.0]), velocity)
         return u[:, :1], (v[:, :1] if velocity else None)
     return _synthesize(omega, s_rows, np.zeros(n), w0, t_arr, velocity)
+
+
+def _chebyshev_fields(b, stiffness, w, t, rows, velocity):
+    """``u = M^-1/2 sin(sqrt(D) t) D^-1/2 w`` and ``v = M^-1/2 cos(sqrt(D) t) w`` at the times
+    ``t`` (rows ``rows``), by one three-term Chebyshev recurrence in ``X = (D - b) / a``.
+
+    The spectrum of the positive definite ``D`` lies in ``[0, hi]`` with ``hi`` the Gershgorin
+    bound (rigorous, no eigenvalue needed); the series length is :func:`moments_for_time` for
+    ``t[-1]`` (converged to rounding) and the coefficients are
+    :func:`~granwave_core.disks.waves.propagator_coefficients`.
+    """
+    from granwave_core.disks.spectral import SpectralBounds
+    from granwave_core.disks.waves import moments_for_time, propagator_coefficients
+
+    diag, off, rs = _tridiagonal(b, stiffness)
+    side = np.zeros(diag.size)
+    side[:-1] += np.abs(off)
+    side[1:] += np.abs(off)
+    bounds = SpectralBounds(0.0, float(np.max(diag + side)))
+    N = moments_for_time(float(np.max(t)), bounds)
+    cu = propagator_coefficients(t, bounds, N, kind="sin")
+    cv = propagator_coefficients(t, bounds, N, kind="cos") if velocity else np.zeros((0, N))
+    u = np.zeros((t.size, diag.size))
+    v = np.zeros((cv.shape[0], diag.size))
+    _chebyshev_sum(diag, off, 1.0 / bounds.a, bounds.b, np.asarray(w, dtype=float), cu, cv, u, v)
+    u = (u * rs).T[rows]
+    return u, ((v * rs).T[rows] if velocity else None)
+
+
+@njit
+def _chebyshev_sum(diag, off, inv_a, b, w, cu, cv, u, v):
+    """In place ``u[i] += sum_n cu[i, n] T_n(X) w`` (and ``v`` with ``cv``) for the tridiagonal
+    ``X = (D - b) / a`` (``diag``, ``off``), ``T_0 = w``, ``T_1 = X w``,
+    ``T_{n+1} = 2 X T_n - T_{n-1}`` (Weisse et al., RMP 78, 275 (2006), Eq. 28)."""
+    n = diag.size
+    N = cu.shape[1]
+    prev = w.copy()
+    cur = np.empty(n)
+    nxt = np.empty(n)
+    for i in range(n):
+        acc = (diag[i] - b) * w[i]
+        if i > 0:
+            acc += off[i - 1] * w[i - 1]
+        if i < n - 1:
+            acc += off[i] * w[i + 1]
+        cur[i] = acc * inv_a
+    for m in range(N):
+        T = prev if m == 0 else cur
+        for k in range(cu.shape[0]):
+            c = cu[k, m]
+            for i in range(n):
+                u[k, i] += c * T[i]
+        for k in range(cv.shape[0]):
+            c = cv[k, m]
+            for i in range(n):
+                v[k, i] += c * T[i]
+        if m >= 1 and m < N - 1:
+            two_inv_a = 2.0 * inv_a
+            for i in range(n):
+                acc = (diag[i] - b) * cur[i]
+                if i > 0:
+                    acc += off[i - 1] * cur[i - 1]
+                if i < n - 1:
+                    acc += off[i] * cur[i + 1]
+                nxt[i] = two_inv_a * acc - prev[i]
+            prev, cur, nxt = cur, nxt, prev
 
 
 def impulse_response(masses, v0, t, *, source=1, particles=None, stiffness="unit",

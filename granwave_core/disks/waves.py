@@ -69,6 +69,7 @@ __all__ = [
     "standing_wave",
     "mass_weight",
     "moments_for_time",
+    "propagator_coefficients",
     "chebyshev_moments",
     "vaf_chebyshev",
     "spectrum_chebyshev",
@@ -415,15 +416,39 @@ def _cos_coefficients(t, bounds, N):
 
 
 def _cos_coefficients_uncached(t, bounds, N):
-    K = max(2 * N, 64)
+    return propagator_coefficients(t, bounds, N, kind="cos")
+
+
+def propagator_coefficients(t, bounds, n_moments, *, kind="cos"):
+    """Chebyshev coefficients ``c[i, n]``, n < n_moments, of the propagators of ``u'' = -A u``
+    (Eq 4.1 for a packing, Eq 2.17 in the symmetric form of Eq 2.20 for a chain) on the spectrum ``lambda = a x + b``, x in [-1, 1], at the times ``t_i``:
+
+    * ``kind="cos"``: ``cos(t sqrt(lambda))`` (the velocity after an initial velocity);
+    * ``kind="sin"``: ``sin(t sqrt(lambda)) / sqrt(lambda)`` (the displacement after it; ``t``
+      at lambda = 0);
+
+    continued as ``cosh`` / ``sinh`` for the negative lambda of a safety margin. Both are entire
+    functions of lambda, so the series converges super-exponentially past ``n ~ t
+    sqrt(hi - lo) / 2`` (:func:`moments_for_time`; Jacobi-Anger: for lo = 0 the cos coefficients
+    are ``2 (-1)^n J_2n(t sqrt(hi))``). By Chebyshev-Gauss quadrature (DCT-II) on
+    ``max(2 n_moments, 64)`` nodes; ``f(X) v = sum_n c_n T_n(X) v``.
+    """
+    V.choice("kind", kind, ("cos", "sin"))
+    t = np.asarray(t, dtype=float)
+    K = max(2 * n_moments, 64)
     x = np.cos(np.pi * (np.arange(K) + 0.5) / K)
     lam = bounds.a * x + bounds.b
     s = np.sqrt(np.abs(lam))
     ts = np.multiply.outer(t, s)
-    f = np.cos(ts)
     neg = lam < 0
-    f[:, neg] = np.cosh(ts[:, neg])
-    c = scipy.fft.dct(f, type=2, axis=1)[:, :N] / K
+    if kind == "cos":
+        f = np.cos(ts)
+        f[:, neg] = np.cosh(ts[:, neg])
+    else:  # t sinc: sin(ts) / s, exact at s = 0
+        f = t[:, None] * np.sinc(ts / np.pi)
+        f[:, neg] = t[:, None] * np.where(ts[:, neg] > 0, np.sinh(ts[:, neg])
+                                          / np.where(ts[:, neg] > 0, ts[:, neg], 1.0), 1.0)
+    c = scipy.fft.dct(f, type=2, axis=1)[:, :n_moments] / K
     c[:, 0] *= 0.5
     return c
 

@@ -217,8 +217,12 @@ def residual_reduce(p, res):
 # ch3_centre: centre impulse, N = 2049 (Fig 3.8)
 
 
-def centre_block(realizations, *, seed, n, v0, xis, t_max, n_t, snap_times, stiffness):
-    """Per-block sums of TE_p at the snapshots after an impulse on the centre particle."""
+def centre_block(realizations, *, seed, n, v0, xis, t_max, n_t, snap_times, stiffness,
+                 method="modes"):
+    """Per-block sums of TE_p at the snapshots after an impulse on the centre particle.
+
+    ``method`` of :func:`~granwave_core.chain.modes.impulse_fields`: the thesis profile uses
+    "chebyshev" (two output times of a 2049-particle chain: no eigen-decomposition)."""
     t = np.linspace(0.0, t_max, n_t)
     snap = t[nearest(t, snap_times)]
     src = (n + 1) // 2
@@ -228,7 +232,7 @@ def centre_block(realizations, *, seed, n, v0, xis, t_max, n_t, snap_times, stif
     for x, xi in enumerate(xis):
         for i, r in enumerate(realizations):
             b = chain_masses(seed, r, xi, n)
-            u, v = impulse_fields(b, v0, snap, source=src, stiffness=stiffness)
+            u, v = impulse_fields(b, v0, snap, source=src, stiffness=stiffness, method=method)
             te = particle_energies(b, u, v, stiffness)[2].T
             out["sum_te"][0, x] += te
             out["fp_e"][i, x] = te[0].sum()
@@ -237,7 +241,8 @@ def centre_block(realizations, *, seed, n, v0, xis, t_max, n_t, snap_times, stif
 
 def centre_arguments(p):
     return dict(seed=p["seed"], n=p["n"], v0=p["v0"], xis=tuple(p["xi"]), t_max=p["t_max"],
-                n_t=p["n_t"], snap_times=tuple(p["snap_times"]), stiffness=p["stiffness"])
+                n_t=p["n_t"], snap_times=tuple(p["snap_times"]), stiffness=p["stiffness"],
+                method=p["method"])
 
 
 def centre_reduce(p, res):
@@ -810,7 +815,7 @@ SPECS = [
         profiles=profiles(dict(realizations=2, block_size=1),
                           dict(realizations=500, block_size=25),
                           seed=20183, n=2049, v0=V0, xi=[0.1, 0.35], t_max=1024.0, n_t=4096,
-                          snap_times=[500.0, 750.0], stiffness=STIFFNESS),
+                          snap_times=[500.0, 750.0], stiffness=STIFFNESS, method="chebyshev"),
         block=centre_block, arguments=centre_arguments, reduce=centre_reduce,
         fingerprint=("fp_e",), figures=("Fig 3.8",),
         variables=_CENTRE_VARIABLES, parameters=_CENTRE_PARAMETERS, check=_check_centre,
