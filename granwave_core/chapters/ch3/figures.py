@@ -215,6 +215,7 @@ def fig3_8(centre, w=8):
     src = int(np.argmin(np.abs(p - centre.attrs["source_particle"])))
     groups = _centre_groups(src, len(p), w)
     pc = np.array([p[g].mean() for g in groups])
+    top = 0.0
     for x, (ax, xi) in enumerate(zip(axes, centre["xi"].values)):
         te = centre["te_mean"].values[x, s]
         jk = centre["te_jk"].values[:, x, s]
@@ -226,7 +227,12 @@ def fig3_8(centre, w=8):
         ax.axvline(centre.attrs["source_particle"], color="0.5", ls=":", lw=0.8)
         ax.set_title(f"{_xi_label(xi)}, t = {centre['snap'].values[s]:.1f}")
         ax.set_xlabel("particle p")
-        ax.set_ylim(1e-13, None)
+        # limits from the chain and the visible signal, not autoscaled from every TE > 0:
+        # beyond the front TE is super-exponentially small (rounding noise, or exactly 0 by
+        # the Chebyshev method), which would move both axes
+        ax.set_xlim(pc[0] - 0.05 * (pc[-1] - pc[0]), pc[-1] + 0.05 * (pc[-1] - pc[0]))
+        top = max(top, float(np.nanmax(y)))
+    axes[0].set_ylim(1e-13, 3.0 * top)
     axes[0].set_ylabel(rf"$\langle TE_p \rangle$, mean of {w} particles")
     label_panels(axes)
     return fig
