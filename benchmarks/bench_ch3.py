@@ -9,7 +9,13 @@ One realization, normal masses xi = 0.35, t = linspace(0, 1024, 8192) (dt = 0.12
 * direct: synthesize u and v of every particle at every one of the 8192 samples (O(N^2 T)),
   then the same energies, R(t), r^2(t) and TE_1(t), and take the snapshots.
 
-Both give the same R(t), r^2(t), TE_1(t) and snapshots (checked). Run from the repository root:
+Both give the same R(t), r^2(t), TE_1(t) and snapshots (checked).
+
+Second section (issue 15): the centre impulse of Fig 3.8 (N = 2049, the two snapshots of
+``ch3_centre``, realizations of xi = 0.35): ``impulse_fields(method="chebyshev")`` (ours, what
+the dataset does) against the eigenmode sum (``method="modes"``, the code before issue 15), CPU
+time per realization in the same run, and their largest differences relative to each field's
+peak. Run from the repository root:
 ``python benchmarks/bench_ch3.py``; results go to benchmarks/results/bench_ch3.json.
 Single-threaded BLAS as in bench_ch2 (ensembles are parallelized over processes).
 """
@@ -70,6 +76,27 @@ def direct(b, chunk=512):
     return snaps, R[sel], R2[sel], te1
 
 
+def centre(n_real=10):
+    """Fig 3.8's snapshots of the centre impulse: Chebyshev fields against the eigenmode sum."""
+    n, t = 2049, np.linspace(0.0, 1024.0, 4096)
+    snap = t[D.nearest(t, [500.0, 750.0])]
+    masses = [D.chain_masses(20183, r, 0.35, n) for r in range(n_real)]
+    kw = dict(source=(n + 1) // 2, stiffness="hertz")
+    out, sec = {}, {}
+    for method in ("modes", "chebyshev"):
+        impulse_fields(masses[0], 0.01, snap, method=method, **kw)  # warm-up (numba)
+        t0 = time.process_time()
+        out[method] = [impulse_fields(b, 0.01, snap, method=method, **kw) for b in masses]
+        sec[method] = (time.process_time() - t0) / n_real
+    diff = {f: max(float(np.abs(c[i] - m[i]).max() / np.abs(m[i]).max())
+                   for c, m in zip(out["chebyshev"], out["modes"])) for i, f in enumerate("uv")}
+    return dict(N=n, realizations=n_real, seconds_ours=round(sec["chebyshev"], 4),
+                seconds_baseline=round(sec["modes"], 4),
+                baseline="eigenmode sum (method='modes', before issue 15)",
+                speedup=round(sec["modes"] / sec["chebyshev"], 1),
+                max_rel_difference_u=diff["u"], max_rel_difference_v=diff["v"])
+
+
 def main():
     b = D.chain_masses(20183, 0, 0.35, 1024)
     ours(b)  # warm-up (numba)
@@ -81,9 +108,12 @@ def main():
     t_direct = time.perf_counter() - t0
     for x, y in zip(a, d):
         assert np.allclose(x, y, rtol=1e-8, atol=1e-18), "ours and direct differ"
-    res = dict(benchmark="ch3 energy evolution, N = 1024, one realization",
-               seconds_ours=round(t_ours, 3), seconds_direct=round(t_direct, 3),
-               speedup=round(t_direct / t_ours, 2))
+    impulse = dict(N=1024, seconds_ours=round(t_ours, 3), seconds_direct=round(t_direct, 3),
+                   speedup=round(t_direct / t_ours, 2))
+    res = dict(benchmark="ch3 energy evolution (N = 1024) and centre snapshots (N = 2049)",
+               results={"impulse, one realization": impulse,
+                        "centre snapshots, CPU per realization": centre()},
+               blas_threads=1)
     print(json.dumps(res, indent=1))
     print(f"wrote {write_result('bench_ch3', res)}")
 

@@ -282,7 +282,11 @@ def synthesize(omega, S, z0, w0, t, particles=None, *, velocity=True):
         ``w = M^1/2 v(0)`` (so ``c_j`` as above), by Chebyshev expansions in the tridiagonal
         ``D`` (:func:`_chebyshev_fields`): cost ``O(N t omega_max)`` per output time instead of
         the eigen-solve's ``O(N^2)`` and more, for a few output times of a long chain (the
-        snapshots of Fig 3.8). Agrees with "modes" to rounding (tests); ``modes`` is unused.
+        snapshots of Fig 3.8). ``modes`` is unused. Accuracy: the expansion variable shifts D by
+        half its spectral width, which costs the slowest modes relative accuracy (rounding
+        amplified by about omega_max^2 / omega_min^2): on the thesis's N = 2049 chains with
+        xi = 0.35 u agrees with "modes" to about 1e-8 of its peak and v to 3e-11
+        (``benchmarks/bench_ch3.py``); on the ordered chain it is the more accurate of the two.
 
     Returns
     -------
@@ -342,7 +346,11 @@ def impulse_fields(masses, v0, t, *, source=1, particles=None, stiffness="unit",
         ``w = M^1/2 v(0)`` (so ``c_j`` as above), by Chebyshev expansions in the tridiagonal
         ``D`` (:func:`_chebyshev_fields`): cost ``O(N t omega_max)`` per output time instead of
         the eigen-solve's ``O(N^2)`` and more, for a few output times of a long chain (the
-        snapshots of Fig 3.8). Agrees with "modes" to rounding (tests); ``modes`` is unused.
+        snapshots of Fig 3.8). ``modes`` is unused. Accuracy: the expansion variable shifts D by
+        half its spectral width, which costs the slowest modes relative accuracy (rounding
+        amplified by about omega_max^2 / omega_min^2): on the thesis's N = 2049 chains with
+        xi = 0.35 u agrees with "modes" to about 1e-8 of its peak and v to 3e-11
+        (``benchmarks/bench_ch3.py``); on the ordered chain it is the more accurate of the two.
 
     Returns
     -------
