@@ -38,7 +38,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from granwave_core.benchmarks import write_result  # noqa: E402
 from granwave_core.chain.contacts import hertz_overlap, hertz_stiffness  # noqa: E402
-from granwave_core.chain.integrate import _kick_drift_force, hertz_verlet  # noqa: E402
+from granwave_core.chain.integrate import (  # noqa: E402
+    _first_at_rest,
+    _kick_drift_force,
+    hertz_verlet,
+)
 
 R, N, STEPS, N_SUB, DT, V0, XI = 64, 512, 20480, 1024, 1.0 / 1024, 0.1, 0.2
 RECORD = [1, 100, 256, 512]
@@ -130,7 +134,7 @@ def _run_series(u, v, g, y, hb, inv_dlt, dt, steps):
 @numba.njit(cache=False)
 def _run_sqrt(u, v, g, hb, kap, dlt, fs, dt, steps):
     for s in range(steps):
-        _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0)
+        _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0, u.size)
 
 
 def bench_series(m1, steps=STEPS, repeat=3):
@@ -208,7 +212,7 @@ def _run_rows(u, v, g, hb, kap, dlt, fs, dt, steps):
     for r in numba.prange(u.shape[0]):
         for s in range(steps):
             _kick_drift_force(u[r], v[r], g[r], hb[r], kap[r], dlt[r], fs[r], dt,
-                              0.0 if s == 0 else 1.0)
+                              0.0 if s == 0 else 1.0, u.shape[1])
 
 
 def bench_lanes(m, lanes=(4, 8, 16), steps=STEPS // 4, repeat=3):
@@ -261,9 +265,55 @@ def chains(r, n, seed=0):
 
 
 def initial_velocity(m):
-    v = np.zeros_like(m)
-    v[..., 0] = V0
-    return v
+    """Every particle moving (a smooth velocity profile of amplitude V0), so that every pass of
+    the kernel covers the whole chain: from an impulse on particle 1 the production pass stops
+    where the chain is still at rest, and counting those particles would inflate the rate
+    (``bench_front`` measures that saving on its own)."""
+    n = m.shape[-1]
+    return np.broadcast_to(V0 * (0.75 + 0.25 * np.cos(2 * np.pi * np.arange(n) / n)),
+                           m.shape).copy()
+
+
+@numba.njit(cache=False)
+def _run_front(u, v, g, hb, kap, dlt, fs, dt, steps, track):
+    """The production pass for ``steps`` steps; ``track``: stop each pass where the chain is
+    still at rest (as ``hertz_verlet`` does), else the whole chain every step."""
+    n = u.size
+    active = _first_at_rest(u, v) if track else n
+    for s in range(steps):
+        _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0, active)
+        if track and active < n and (u[active] != 0.0 or v[active] != 0.0):
+            active += 1
+
+
+def bench_front(m1, t_end=512.0, repeat=3):
+    """Chapter 5's problem on one chain (impulse V0 on particle 1 at rest, t = 0..512 with the
+    Verlet step DT): CPU time of whole-chain passes and of front-tracking passes, same run;
+    the final states must be bit-identical."""
+    kap = hertz_stiffness(m1)
+    dlt = hertz_overlap(kap)
+    fs = kap * dlt * np.sqrt(dlt)
+    hb = 0.5 * DT / m1
+    steps = int(round(t_end / DT))
+    out = {}
+    for name, track in (("whole chain", False), ("front tracking", True)):
+        best = np.inf
+        for _ in range(repeat):
+            u, v, g = np.zeros(m1.size), np.zeros(m1.size), np.zeros(m1.size + 1)
+            v[0] = V0
+            _run_front(u, v, g, hb, kap, dlt, fs, DT, 2 if best == np.inf else 0, track)
+            u, v, g = np.zeros(m1.size), np.zeros(m1.size), np.zeros(m1.size + 1)
+            v[0] = V0
+            t0 = time.process_time()
+            _run_front(u, v, g, hb, kap, dlt, fs, DT, steps, track)
+            best = min(best, time.process_time() - t0)
+        out[name] = dict(cpu_seconds=best, u_end=u)
+    same = bool(np.array_equal(out["whole chain"]["u_end"], out["front tracking"]["u_end"]))
+    return dict(N=int(m1.size), t_end=t_end, steps=steps, v0=V0,
+                whole_chain_cpu_seconds=out["whole chain"]["cpu_seconds"],
+                front_tracking_cpu_seconds=out["front tracking"]["cpu_seconds"],
+                speedup=out["whole chain"]["cpu_seconds"] / out["front tracking"]["cpu_seconds"],
+                identical=same)
 
 
 def bench_kernel(m, workers, repeat=3):
@@ -344,6 +394,11 @@ def main():
     sqrt_cpu = sqrt_ceiling(1, clock=time.process_time)
     series = bench_series(m[0])
     lanes = bench_lanes(m)
+    front = bench_front(m[0])
+    print(f"Chapter 5 impulse, one chain to t = {front['t_end']:g}: whole-chain passes "
+          f"{front['whole_chain_cpu_seconds']:.2f} s, front tracking "
+          f"{front['front_tracking_cpu_seconds']:.2f} s CPU ({front['speedup']:.2f}x), "
+          f"bit-identical {front['identical']}")
     best = max(v["rate"] for k, v in rows.items() if k.startswith("numba"))
     ratios = {k: best / v["rate"] for k, v in rows.items() if not k.startswith("numba")}
     print(f"{'method':45s} {'particle-steps/s':>18s} {'seconds':>9s}")
@@ -369,7 +424,7 @@ def main():
         record=RECORD, results=rows, speedup_vs=ratios, best_kernel_rate=best,
         sqrt_per_second={str(w): c for w, c in ceiling.items()},
         mul_add_flops_per_second_1_thread=flops, series_experiment=series,
-        lanes_experiment=lanes,
+        lanes_experiment=lanes, front_tracking=front,
         ceilings=dict(sqrt_2_threads=2 * sqrt_cpu, sqrt_cpu_1_core=sqrt_cpu,
                       note="one square root per particle-step: the kernel cannot exceed the "
                            "sqrt throughput (2 x per CPU-second of one core: an idle 2-core "

@@ -239,11 +239,15 @@ def target_rows(results: dict) -> list[dict]:
         note = (f"{same} of {len(ds)} bit-identical to the committed files, {len(moved)} "
                 f"differ (largest relative difference {worst:.1e}), "
                 f"{sum(bool(d.get('recommitted')) for d in ds)} re-committed")
+    prev = results.get("bench_data_previous")
+    current = ("75-90 min (issue 15, from the committed files' created stamps; not re-run)")
+    if prev:
+        current += (f"; the previous run of bench_data.py, at "
+                    f"{prev['machine']['git_commit'][:7]}: {prev['total_seconds'] / 60:.1f} min")
     rows.append(dict(target="whole thesis regenerated (bench_data.py, 2 workers)",
                      goal="<= 30 min", measured=(f"{data['total_seconds'] / 60:.1f} min"
                                                  if data else "not yet measured"),
-                     current="75-90 min (issue 15, from the committed files' created stamps; "
-                             "not re-run)",
+                     current=current,
                      passes=bool(data and data["total_seconds"] <= 1800), note=note))
     return rows
 

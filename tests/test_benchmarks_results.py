@@ -116,6 +116,11 @@ def test_target_rows_pass_and_fail():
     assert data["passes"] and data["measured"] == "28.3 min"
     assert data["note"].startswith("1 of 2 bit-identical")
     assert "2.0e-14), 1 re-committed" in data["note"]
+    assert "previous run" not in data["current"]
+    res["bench_data_previous"] = {"total_seconds": 3186.0,
+                                  "machine": {"git_commit": "e649c4c3a9a5a3ec"}}
+    assert gb.target_rows(res)[-1]["current"].endswith("previous run of bench_data.py, at "
+                                                       "e649c4c: 53.1 min")
 
 
 def test_ch2_rows_per_case():

@@ -218,6 +218,58 @@ def test_batch_bit_identical_to_single_runs_and_threads():
     assert np.array_equal(one.u.values, batch.u.values)
 
 
+
+def _whole_chain_verlet(b, u0, v0, dt, n_steps, n_sub, form="B7"):
+    """Twin of ``_verlet_kernel`` for one chain with every pass over the whole chain (the
+    production passes stop where the chain is still at rest): the same kernel functions, called
+    step by step from Python."""
+    from granwave_core.chain import integrate as I
+
+    kap = contacts.hertz_stiffness(b, form)
+    dlt = contacts.hertz_overlap(kap)
+    sq = np.sqrt(dlt)
+    fs = kap * dlt * sq
+    hb = 0.5 * dt / b
+    u, v, g = u0.astype(float).copy(), v0.astype(float).copy(), np.empty(b.size + 1)
+    I._force_pass(u, kap, dlt, fs, g)
+    us, vs, es = [u.copy()], [v.copy()], [I._wave_energy(b, u, v, kap, dlt, sq)]
+    for _ in range(n_steps // n_sub):
+        for s in range(n_sub):
+            I._kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0, b.size)
+        I._half_kick(v, g, hb)
+        us.append(u.copy())
+        vs.append(v.copy())
+        es.append(I._wave_energy(b, u, v, kap, dlt, sq))
+    return np.array(us).T, np.array(vs).T, np.array(es)
+
+
+@pytest.mark.parametrize("case", ["impulse", "reaches_far_wall", "moving_middle", "at_rest"])
+def test_front_tracking_bit_identical_to_whole_chain_passes(case):
+    """The pass stops where the chain is exactly at rest (ahead of an impulse's front); every
+    recorded state and energy is bit-identical to passes over the whole chain: the impulse on
+    particle 1 (front inside the chain), the same run long enough to reflect from the far wall,
+    an initial velocity in the middle of the chain (at rest on both sides) and a chain at rest."""
+    n = 60
+    b = masses(n, 0.35, 21)
+    u0, v0 = np.zeros(n), np.zeros(n)
+    dt, n_sub, n_steps = 1.0 / 64, 16, 16 * 40
+    if case == "impulse":
+        v0[0] = 0.05
+    elif case == "reaches_far_wall":
+        v0[0], n_steps = 0.05, 16 * 400  # t = 100, past the reflection
+    elif case == "moving_middle":
+        v0[25:30] = 0.02 * np.arange(1, 6)
+    res = hertz_verlet(b, u0, v0, dt, n_steps, n_sub)
+    u, v, e = _whole_chain_verlet(b, u0, v0, dt, n_steps, n_sub)
+    assert np.array_equal(res.u, u) and np.array_equal(res.v, v)
+    assert np.array_equal(res.energy, e)
+    if case == "reaches_far_wall":
+        assert np.abs(u[-1]).max() > 1e-3  # the front did reach particle N
+    if case == "at_rest":
+        assert not np.any(u) and not np.any(v)
+    else:
+        assert np.abs(u[:, -1]).max() > 0
+
 # (f) bad inputs -------------------------------------------------------------------------------
 
 

@@ -17,7 +17,8 @@ Implementation notes
 * One numba kernel, batched over realizations (``prange``), each realization's state copied to
   local arrays. Each step is one vectorizable pass over the chain (:func:`_kick_drift_force`:
   closing half kick of the previous step, half kick, drift, new contact force), one square
-  root per contact and step. It performs exactly the floating-point operations of textbook
+  root per contact and step; the pass stops where the chain is still exactly at rest (ahead
+  of an impulse's front), where it would change nothing. It performs exactly the floating-point operations of textbook
   velocity Verlet, so the recorded states are those of the plain scheme.
 * The kernel works with the dynamic force ``F_c - F_c(Delta_c)``: the static force
   ``kappa_c Delta_c^(3/2)`` is 1 in exact arithmetic, so subtracting it (as computed in floating
@@ -133,7 +134,7 @@ def _force_pass(u, kap, dlt, fs, g):
 
 
 @njit
-def _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, second):
+def _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, second, active):
     """One fused pass of velocity Verlet over the chain; returns the number of open contacts.
 
     For each particle i (in order): kick ``v_i += w`` and, if ``second`` is 1, once more
@@ -142,11 +143,22 @@ def _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, second):
     ``u_i += dt v_i``, then the new force of contact i (particles i - 1 and i), whose
     neighbours are both updated by now. ``g[i + 1]`` is read before it is overwritten, so the
     pass computes exactly what separate kick-drift and force passes would (and vectorizes).
+
+    ``active``: particles ``i >= active`` are at rest (u = v = 0, hence their contacts carry
+    exactly the static force, g = 0), and for them the pass would change nothing: their kick is
+    an exact 0 and their contact force is recomputed as exactly 0. The pass therefore stops
+    after particle ``active`` (which may start moving now: it is kicked by contact ``active``)
+    and ``active + 1`` (whose update is the no-op, but whose contact with ``active`` must be
+    recomputed); after the pass ``active`` grows by one if particle ``active`` has moved (the
+    caller's job: it is the only particle that can have started). Bit-identical to the whole pass
+    (``active = N``; ``tests/test_integrate.py``); an impulse's front reaches the far end of a
+    512-particle chain at about t = 400 of Chapter 5's 512.
     """
     n = u.size
+    stop = min(active + 2, n)
     n_open = 0
     u_prev = 0.0                            # left wall
-    for i in range(n):
+    for i in range(stop):
         w = hb[i] * (g[i] - g[i + 1])
         vi = (v[i] + w) + second * w
         ui = u[i] + dt * vi
@@ -157,11 +169,22 @@ def _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, second):
         d = max(d, 0.0)
         g[i] = kap[i] * d * math.sqrt(d) - fs[i]
         u_prev = ui
-    d = dlt[n] + u_prev                     # right wall
-    n_open += d <= 0.0
-    d = max(d, 0.0)
-    g[n] = kap[n] * d * math.sqrt(d) - fs[n]
+    if stop == n:
+        d = dlt[n] + u_prev                 # right wall
+        n_open += d <= 0.0
+        d = max(d, 0.0)
+        g[n] = kap[n] * d * math.sqrt(d) - fs[n]
     return n_open
+
+
+@njit
+def _first_at_rest(u, v):
+    """The ``active`` of :func:`_kick_drift_force` for a state: the first particle from which
+    all are at rest (N if the last one moves)."""
+    a = u.size
+    while a > 0 and u[a - 1] == 0.0 and v[a - 1] == 0.0:
+        a -= 1
+    return a
 
 
 @njit
@@ -254,11 +277,15 @@ def _verlet_kernel(b, kappa, delta0, u0, v0, dt, n_blocks, n_sub, rec, allow_ope
         out_e[r, 0] = _wave_energy(bb, u, v, kap, dlt, sq_dlt)
 
         step = 0
+        active = _first_at_rest(u, v)
         for blk in range(n_blocks):
             if stopped[r]:
                 break
             for s in range(n_sub):
-                n_open = _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0)
+                n_open = _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0,
+                                           active)
+                if active < n and (u[active] != 0.0 or v[active] != 0.0):
+                    active += 1
                 step += 1
                 if n_open > 0 and open_step[r] < 0:
                     c, d = _first_open(u, dlt)
