@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from granwave_core import datasets  # noqa: E402
-from granwave_core.benchmarks import write_result  # noqa: E402
+from granwave_core.benchmarks import machine, write_result  # noqa: E402
 from granwave_core.store import CorruptDataError, atomic_path, open_checked  # noqa: E402
 
 
@@ -89,6 +89,7 @@ def main() -> int:
     committed_root = datasets.data_root()
     rows, ok_all = [], True
     load = os.getloadavg()
+    at_start = machine()  # the commit and tree the datasets are computed from
     with tempfile.TemporaryDirectory() as tmp:
         total = time.perf_counter()
         for name in names:
@@ -121,7 +122,7 @@ def main() -> int:
         print("wrote " + str(write_result("bench_data", {
             "profile": args.profile, "workers": args.workers, "total_seconds": round(total, 2),
             "load_average_start": list(load), "load_average_end": list(load_end),
-            "datasets": rows})))
+            "datasets": rows, "machine": dict(at_start, load_average=list(load_end))})))
     return 0 if ok_all else 1
 
 

@@ -192,9 +192,12 @@ def target_rows(results: dict) -> list[dict]:
             target="Hertz chain, particle-steps/s (2 cores)", goal=f"{hz['targets']['rate']:.2g}",
             measured=f"{rate:.3g}", current=f"{rate:.3g} (kernel unchanged)",
             passes=bool(rate >= hz["targets"]["rate"]),
-            note=(f"ceiling: sqrt throughput {hz['ceilings']['sqrt_2_threads']:.3g}/s on 2 idle "
-                  "cores; one chain per CPU-second: " + ", ".join(
-                      f"{k} {v:.3g}" for k, v in series.items())) if "ceilings" in hz else ""))
+            note=((f"ceiling: sqrt throughput {hz['ceilings']['sqrt_2_threads']:.3g}/s on 2 idle "
+                   "cores; one chain per CPU-second: " + ", ".join(
+                       f"{k} {v:.3g}" for k, v in series.items())) if "ceilings" in hz else "")
+            + (f"; fewer particle-steps instead: front tracking takes "
+               f"{hz['front_tracking']['speedup']:.2f}x less CPU on Chapter 5's impulse"
+               if "front_tracking" in hz else "")))
     ch2 = results.get("bench_ch2")
     if ch2 and "cases" in ch2:
         est = ch2.get("ours_cpu_estimate_seconds")

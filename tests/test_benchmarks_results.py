@@ -105,6 +105,9 @@ def test_target_rows_pass_and_fail():
     }
     hertz, ch2, vd, data = gb.target_rows(res)
     assert not hertz["passes"] and "2.6e+09/s on 2 idle cores" in hertz["note"]
+    assert "front tracking" not in hertz["note"]
+    res["bench_hertz"]["front_tracking"] = {"speedup": 1.6}
+    assert gb.target_rows(res)[0]["note"].endswith("1.60x less CPU on Chapter 5's impulse")
     assert ch2["passes"] and ch2["measured"].startswith("25.0 s")
     assert vd["passes"] and vd["measured"].startswith("512 x 16")
     assert vd["current"].startswith("1024 x 8: L1 0.030/0.030")
@@ -135,12 +138,13 @@ def test_ch2_rows_per_case():
 def test_review_covers_exactly_what_the_run_left_alone():
     """Every dataset bench_data.py left alone (above 1e-10, not re-committed) is in the review
     file with the variables that moved, and its committed file now has clean provenance."""
-    data, review = gb.load("bench_data"), gb.load("bench_data_review")
+    review = gb.load("bench_data_review") or {"reviewed": {}, "run": "bench_data.json"}
+    data = gb.load(review["run"].removesuffix(".json"))  # the run the review is about
     if data is None:
-        pytest.skip("bench_data.json not measured")
+        pytest.skip(f"{review['run']} not measured")
     left = {d["dataset"] for d in data["datasets"]
             if d["identical_to_committed"] is False and not d.get("recommitted")}
-    assert set((review or {"reviewed": {}})["reviewed"]) == left
+    assert set(review["reviewed"]) == left
     for name, entry in review["reviewed"].items():
         assert entry["variables"] and entry["reason"]
         attrs = gb.committed_provenance(name)
