@@ -18,8 +18,9 @@ Implementation notes
   local arrays. Each step is one vectorizable pass over the chain (:func:`_kick_drift_force`:
   closing half kick of the previous step, half kick, drift, new contact force), one square
   root per contact and step; the pass stops where the chain is still exactly at rest (ahead
-  of an impulse's front), where it would change nothing. It performs exactly the floating-point operations of textbook
-  velocity Verlet, so the recorded states are those of the plain scheme.
+  of an impulse's front), where it would change nothing. It performs exactly the
+  floating-point operations of textbook velocity Verlet, so the recorded states are those of
+  the plain scheme.
 * The kernel works with the dynamic force ``F_c - F_c(Delta_c)``: the static force
   ``kappa_c Delta_c^(3/2)`` is 1 in exact arithmetic, so subtracting it (as computed in floating
   point) changes nothing physically but makes ``u = 0, v = 0`` an exact fixed point.

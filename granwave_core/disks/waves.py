@@ -421,7 +421,8 @@ def _cos_coefficients_uncached(t, bounds, N):
 
 def propagator_coefficients(t, bounds, n_moments, *, kind="cos"):
     """Chebyshev coefficients ``c[i, n]``, n < n_moments, of the propagators of ``u'' = -A u``
-    (Eq 4.1 for a packing, Eq 2.17 in the symmetric form of Eq 2.20 for a chain) on the spectrum ``lambda = a x + b``, x in [-1, 1], at the times ``t_i``:
+    (Eq 4.1 for a packing, Eq 2.17 in the symmetric form of Eq 2.20 for a chain) on the
+    spectrum ``lambda = a x + b``, x in [-1, 1], at the times ``t_i``:
 
     * ``kind="cos"``: ``cos(t sqrt(lambda))`` (the velocity after an initial velocity);
     * ``kind="sin"``: ``sin(t sqrt(lambda)) / sqrt(lambda)`` (the displacement after it; ``t``
