@@ -276,17 +276,6 @@ def synthesize(omega, S, z0, w0, t, particles=None, *, velocity=True):
     t : (T,) strictly increasing times.
     particles : 1-based particle numbers (default all 1..N).
     velocity : also return v (else v is None).
-    method : "modes" (default) or "chebyshev". "modes" sums the eigenmodes (Eq 2.31) of the
-        eigen-decomposition; "chebyshev" evaluates the same solution without one,
-        ``u = M^-1/2 sin(sqrt(D) t) D^-1/2 w``, ``v = M^-1/2 cos(sqrt(D) t) w`` with
-        ``w = M^1/2 v(0)`` (so ``c_j`` as above), by Chebyshev expansions in the tridiagonal
-        ``D`` (:func:`_chebyshev_fields`): cost ``O(N t omega_max)`` per output time instead of
-        the eigen-solve's ``O(N^2)`` and more, for a few output times of a long chain (the
-        snapshots of Fig 3.8). ``modes`` is unused. Accuracy: the expansion variable shifts D by
-        half its spectral width, which costs the slowest modes relative accuracy (rounding
-        amplified by about omega_max^2 / omega_min^2): on the thesis's N = 2049 chains with
-        xi = 0.35 u agrees with "modes" to about 1e-8 of its peak and v to 3e-11
-        (``benchmarks/bench_ch3.py``); on the ordered chain it is the more accurate of the two.
 
     Returns
     -------
