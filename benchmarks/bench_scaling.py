@@ -8,7 +8,8 @@ them):
   dense ``numpy.linalg.eig`` of A = -M^-1 K (Eq 2.18), as in benchmarks/bench_ch2.py. Both in
   the same run; the baseline only up to N = 2048 (it is O(N^3)).
 * ``verlet``: the Hertz-chain velocity-Verlet kernel (``chain.integrate.hertz_verlet``, Eq 3.5)
-  for R = 8 chains against N, 1 numba thread, a fixed number of steps.
+  for R = 8 chains against N, 1 numba thread, a fixed number of steps, every particle moving
+  (an impulse's passes stop ahead of its front, see bench_hertz).
 * ``ensemble``: wall time of ``ensemble.run_blocks`` (blocks of 10 realizations of the Chapter 2
   impulse response at 9 particles, N = 256, 8192 samples) against the number of realizations,
   with 1 worker (in process) and 2 worker processes (including their start-up).
@@ -102,8 +103,9 @@ def bench_verlet():
         for n in VERLET_N:
             rng = np.random.default_rng(2)
             m = np.clip(rng.normal(1.0, VERLET_XI, (VERLET_R, n)), 0.2, None)
-            v = np.zeros_like(m)
-            v[:, 0] = VERLET_V0
+            # every particle moving, so that every pass covers the whole chain (from an
+            # impulse the pass stops where the chain is still at rest: cost not ~ N)
+            v = VERLET_V0 * (0.75 + 0.25 * np.cos(2 * np.pi * np.arange(n) / n)) + 0 * m
             rec = [1, n // 2, n]
             hertz_verlet(m[:1], 0.0, v[:1], VERLET_DT, 256, 256, rec, workers=1)  # JIT warm-up
             sec = best_of(lambda: hertz_verlet(m, 0.0, v, VERLET_DT, VERLET_STEPS, 1024, rec,
