@@ -39,6 +39,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from granwave_core.benchmarks import write_result  # noqa: E402
 from granwave_core.chain.contacts import hertz_overlap, hertz_stiffness  # noqa: E402
 from granwave_core.chain.integrate import (  # noqa: E402
+    _advance_front,
     _first_at_rest,
     _kick_drift_force,
     hertz_verlet,
@@ -282,8 +283,8 @@ def _run_front(u, v, g, hb, kap, dlt, fs, dt, steps, track):
     active = _first_at_rest(u, v) if track else n
     for s in range(steps):
         _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0, active)
-        if track and active < n and (u[active] != 0.0 or v[active] != 0.0):
-            active += 1
+        if track:
+            active = _advance_front(u, v, active)
 
 
 def bench_front(m1, t_end=512.0, repeat=3):

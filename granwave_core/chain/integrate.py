@@ -150,10 +150,9 @@ def _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, second, active):
     an exact 0 and their contact force is recomputed as exactly 0. The pass therefore stops
     after particle ``active`` (which may start moving now: it is kicked by contact ``active``)
     and ``active + 1`` (whose update is the no-op, but whose contact with ``active`` must be
-    recomputed); after the pass ``active`` grows by one if particle ``active`` has moved (the
-    caller's job: it is the only particle that can have started). Bit-identical to the whole pass
-    (``active = N``; ``tests/test_integrate.py``); an impulse's front reaches the far end of a
-    512-particle chain at about t = 400 of Chapter 5's 512.
+    recomputed); after the pass :func:`_advance_front` moves ``active`` on. Bit-identical to the
+    whole pass (``active = N``; ``tests/test_integrate.py``); an impulse's front reaches the far
+    end of a 512-particle chain at about t = 400 of Chapter 5's 512.
     """
     n = u.size
     stop = min(active + 2, n)
@@ -176,6 +175,15 @@ def _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, second, active):
         d = max(d, 0.0)
         g[n] = kap[n] * d * math.sqrt(d) - fs[n]
     return n_open
+
+
+@njit
+def _advance_front(u, v, active):
+    """``active`` after a pass of :func:`_kick_drift_force`: one more if particle ``active``
+    has moved (the only particle that can have started in that pass)."""
+    if active < u.size and (u[active] != 0.0 or v[active] != 0.0):
+        return active + 1
+    return active
 
 
 @njit
@@ -285,8 +293,7 @@ def _verlet_kernel(b, kappa, delta0, u0, v0, dt, n_blocks, n_sub, rec, allow_ope
             for s in range(n_sub):
                 n_open = _kick_drift_force(u, v, g, hb, kap, dlt, fs, dt, 0.0 if s == 0 else 1.0,
                                            active)
-                if active < n and (u[active] != 0.0 or v[active] != 0.0):
-                    active += 1
+                active = _advance_front(u, v, active)
                 step += 1
                 if n_open > 0 and open_step[r] < 0:
                     c, d = _first_open(u, dlt)

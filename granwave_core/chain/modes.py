@@ -413,33 +413,42 @@ def _chebyshev_sum(diag, off, inv_a, b, w, cu, cv, u, v):
     prev = w.copy()
     cur = np.empty(n)
     nxt = np.empty(n)
+    _shifted_product(diag, off, b, w, cur)
     for i in range(n):
-        acc = (diag[i] - b) * w[i]
-        if i > 0:
-            acc += off[i - 1] * w[i - 1]
-        if i < n - 1:
-            acc += off[i] * w[i + 1]
-        cur[i] = acc * inv_a
+        cur[i] = cur[i] * inv_a
+    two_inv_a = 2.0 * inv_a
     for m in range(N):
         T = prev if m == 0 else cur
-        for k in range(cu.shape[0]):
-            c = cu[k, m]
-            for i in range(n):
-                u[k, i] += c * T[i]
-        for k in range(cv.shape[0]):
-            c = cv[k, m]
-            for i in range(n):
-                v[k, i] += c * T[i]
+        _accumulate(cu[:, m], T, u)
+        _accumulate(cv[:, m], T, v)
         if m >= 1 and m < N - 1:
-            two_inv_a = 2.0 * inv_a
+            _shifted_product(diag, off, b, cur, nxt)
             for i in range(n):
-                acc = (diag[i] - b) * cur[i]
-                if i > 0:
-                    acc += off[i - 1] * cur[i - 1]
-                if i < n - 1:
-                    acc += off[i] * cur[i + 1]
-                nxt[i] = two_inv_a * acc - prev[i]
+                nxt[i] = two_inv_a * nxt[i] - prev[i]
             prev, cur, nxt = cur, nxt, prev
+
+
+@njit
+def _shifted_product(diag, off, b, x, out):
+    """``out = (D - b) x`` for the tridiagonal ``D`` (``diag``, ``off``), row by row in a fixed
+    order (diagonal, left, right)."""
+    n = diag.size
+    for i in range(n):
+        acc = (diag[i] - b) * x[i]
+        if i > 0:
+            acc += off[i - 1] * x[i - 1]
+        if i < n - 1:
+            acc += off[i] * x[i + 1]
+        out[i] = acc
+
+
+@njit
+def _accumulate(c, T, out):
+    """In place ``out[k] += c[k] T`` for every row k."""
+    for k in range(c.size):
+        ck = c[k]
+        for i in range(T.size):
+            out[k, i] += ck * T[i]
 
 
 def impulse_response(masses, v0, t, *, source=1, particles=None, stiffness="unit",

@@ -407,16 +407,12 @@ def _cos_coefficients(t, bounds, N):
     key = (np.asarray(t, dtype=float).tobytes(), float(bounds.a), float(bounds.b), int(N))
     c = _COS_CACHE.get(key)
     if c is None:
-        c = _cos_coefficients_uncached(np.asarray(t, dtype=float), bounds, N)
+        c = propagator_coefficients(np.asarray(t, dtype=float), bounds, N, kind="cos")
         c.setflags(write=False)
         if len(_COS_CACHE) >= 4:
             _COS_CACHE.pop(next(iter(_COS_CACHE)))
         _COS_CACHE[key] = c
     return c
-
-
-def _cos_coefficients_uncached(t, bounds, N):
-    return propagator_coefficients(t, bounds, N, kind="cos")
 
 
 def propagator_coefficients(t, bounds, n_moments, *, kind="cos"):
